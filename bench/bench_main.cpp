@@ -1,0 +1,27 @@
+// SPDX-License-Identifier: MIT
+// vorton-bench: prints the build configuration, then CSV. Subcommands:
+//   (none)        direct methods at N = 1k, 4k, 16k and 1, 2 threads (the foundation benchmark)
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "bench_common.h"
+
+int main(int argc, char** argv) {
+    using namespace vorton::bench;
+    const std::string cmd = argc > 1 ? argv[1] : "direct";
+    bool quick = false;
+    std::string csv;
+    for (int i = 2; i < argc; ++i) {
+        if (!std::strcmp(argv[i], "--quick")) quick = true;
+        else if (!std::strcmp(argv[i], "--csv") && i + 1 < argc) csv = argv[++i];
+        else {
+            std::fprintf(stderr, "vorton-bench: %s: unknown option\n", argv[i]);
+            return 2;
+        }
+    }
+    PrintConfiguration();
+    if (cmd == "direct") return RunDirect(quick);
+    std::fprintf(stderr, "vorton-bench: %s: unknown subcommand (direct)\n", cmd.c_str());
+    return 2;
+}

@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: MIT
+#include "stats.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace vorton::demo {
+
+namespace {
+
+std::string Num(double v) {
+    if (!std::isfinite(v)) return "null";
+    char b[40];
+    std::snprintf(b, sizeof b, "%.9g", v);
+    return b;
+}
+
+std::string Arr(const double (&v)[3]) { return "[" + Num(v[0]) + "," + Num(v[1]) + "," + Num(v[2]) + "]"; }
+
+}  // namespace
+
+std::string StatsLine(const Simulation& sim, const StepStatus& status, double msStep) {
+    const Diagnostics d = sim.ComputeDiagnostics();
+    std::ostringstream o;
+    o << "{\"step\":" << sim.StepIndex() << ",\"time\":" << Num(sim.Time()) << ",\"vortons\":" << sim.VortonCount()
+      << ",\"tracers\":" << sim.TracerCount() << ",\"total_vorticity\":" << Arr(d.totalVorticity)
+      << ",\"linear_impulse\":" << Arr(d.linearImpulse) << ",\"angular_impulse\":" << Arr(d.angularImpulse)
+      << ",\"enstrophy\":" << Num(d.enstrophy) << ",\"energy\":" << Num(d.energy)
+      << ",\"max_speed\":" << Num(d.maxSpeed) << ",\"centroid\":" << Arr(d.centroid)
+      << ",\"jerk_mean\":" << (d.jerkValid ? Num(d.jerkMean) : "null")
+      << ",\"jerk_rms\":" << (d.jerkValid ? Num(d.jerkRms) : "null") << ",\"substeps\":" << status.substeps
+      << ",\"ms_step\":" << Num(msStep) << ",\"ms_phases\":{";
+    const PhaseTimes& t = sim.LastPhaseTimes();
+    for (int i = 0; i < PhaseTimes::kCount; ++i) o << (i ? "," : "") << "\"" << PhaseTimes::Name(i) << "\":" << Num(t.ms[i]);
+    o << "}}";
+    return o.str();
+}
+
+}  // namespace vorton::demo

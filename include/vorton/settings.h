@@ -1,0 +1,119 @@
+// SPDX-License-Identifier: MIT
+// Simulation settings: every field has a working default, units and a typical value.
+// Validate() reports the first bad field by name and value; Simulation::Create calls it.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "vorton/math.h"
+#include "vorton/status.h"
+
+namespace vorton {
+
+/// How velocity is computed from vorticity (SPEC §3). Names match the CLI (`--velocity`).
+enum class VelocityMethod {
+    DirectVortons,  ///< "direct-vortons": O(N^2) sum at each vorton; the smooth accuracy baseline.
+    DirectGrid,     ///< "direct-grid": O(N*M) sum at grid points, interpolated to particles.
+    TreeGrid,       ///< "tree-grid": treecode at grid points, interpolated (reference default).
+    TreeVortons,    ///< "tree-vortons": treecode evaluated at each vorton.
+    Poisson,        ///< "poisson": multigrid solve of lap(A) = -omega, u = curl(A).
+};
+
+/// Time integrator for advection. Names match the CLI (`--integrator`).
+enum class Integrator {
+    Euler,     ///< "euler": x += u dt (the reference). One velocity evaluation per step.
+    Midpoint,  ///< "midpoint": second order (explicit midpoint); two velocity evaluations per step.
+};
+
+/// Treecode leaf layer content (`--leaf`).
+enum class LeafMode {
+    Super,     ///< "super": supervortons also in the finest layer (reference; fastest).
+    Original,  ///< "original": the original vortons of a leaf cell (smooth, slower).
+};
+
+/// Boundary condition of the Poisson solver (`--poisson-bc`).
+enum class PoissonBoundary {
+    Tight,      ///< "tight": A = 0 on the tight box ("ring in a box").
+    Expanded,   ///< "expanded": box grown by half its size per side, A = 0 there (the seed).
+    FreeSpace,  ///< "free-space": Dirichlet A from the vortons (treecode), no box influence.
+};
+
+/// Particle-in-cell regrid of the sources for grid-evaluated methods (`--regrid`).
+enum class Regrid {
+    None,  ///< "none": sources are the vortons themselves.
+    Pic,   ///< "pic": splat vorticity to the grid, one temporary source per grid point.
+};
+
+/// Combustion constants (SPEC §6; premixed toy model, unlimited oxygen).
+struct CombustionSettings {
+    float activationTemperature = 301.5f;  ///< T_a in K (Arrhenius); typical 301.5.
+    float combustionRate = 2.0f;           ///< A_c in 1/s, fuel -> flame; typical 2.
+    float smokeTemperature = 2000.0f;      ///< T_s in K, flame -> smoke falls off above it; typical 2000.
+    float smokeRate = 5.0f;                ///< A_s in 1/s, flame -> smoke; typical 5.
+    float heatOfCombustion = 10000.0f;     ///< G in J/kg per unit fuel mass fraction; typical 1e4.
+    float specificHeat = 1000.0f;          ///< c_p in J/(kg K); typical 1000 (air ~1005).
+};
+
+/// Settings of one simulation. Defaults reproduce the reference (SPEC §2) with the fixes applied.
+struct Settings {
+    // --- Velocity from vorticity -----------------------------------------------------------------
+    VelocityMethod velocityMethod = VelocityMethod::TreeGrid;  ///< Typical: TreeGrid (fast, smooth with mollify).
+    /// Auto-mollification length scale L (dimensionless, in grid cells): each step vortons are spread to
+    /// core radius max(L * cbrt(cell volume), r), circulation conserved. 0 disables ("off"). Typical 2.
+    float mollify = 2.0f;
+    /// Treecode opening criterion: a cell is used whole when (cell size / distance) < theta. 0 = exact.
+    /// Typical 0.5 (about 1 % error); 1 is coarse, 0.2 is tight.
+    float theta = 0.5f;
+    LeafMode leaf = LeafMode::Super;                        ///< Treecode leaf content. Typical Super.
+    PoissonBoundary poissonBoundary = PoissonBoundary::FreeSpace;  ///< Typical FreeSpace.
+    float poissonTolerance = 1e-4f;  ///< Multigrid stops when |residual| / |rhs| < this. Typical 1e-4.
+    int poissonMaxCycles = 30;       ///< Cap on V-cycles per solve. Typical 30.
+    Regrid regrid = Regrid::None;    ///< PIC regrid of sources for grid methods. Typical None.
+    Integrator integrator = Integrator::Euler;  ///< Typical Euler (reference) or Midpoint.
+
+    // --- Fluid -------------------------------------------------------------------------------------
+    /// Kinematic viscosity nu in m^2/s for PSE diffusion of vorticity; 0 disables the stage. Typical 0.01.
+    float viscosity = 0.01f;
+    bool stretching = true;    ///< Vortex stretching and tilting, (grad u)^T omega. Typical true.
+    /// Stability device for stretching: per step the relative change of |omega| is capped at
+    /// stretchLimit (dimensionless, |grad u| dt); 0 disables the cap. Typical 0.5.
+    float stretchLimit = 0.5f;
+    Vec3 ambientVelocity{0.0f, 0.0f, 0.0f};  ///< Uniform wind / free stream in m/s added to u.
+    Vec3 gravity{0.0f, 0.0f, -10.0f};        ///< Gravity g in m/s^2. Typical (0,0,-10).
+    float ambientDensity = 1.0f;             ///< rho0 in kg/m^3. Typical 1.
+    float ambientTemperature = 300.0f;       ///< T0 in K. Typical 300.
+
+    // --- Heat, buoyancy, combustion (pay for what you use: each is off unless enabled) ----------------
+    bool heat = false;         ///< Per-vorton temperature channel and heat PSE. Typical false.
+    float diffusivity = 1e-4f; ///< Thermal diffusivity kappa in m^2/s. Typical 1e-4.
+    bool buoyancy = false;     ///< Baroclinic generation (grad rho x g)/rho0. Needs heat or density.
+    float buoyancyGain = 1.0f; ///< Explicit gain on the baroclinic term (the reference hard-coded 10). Typical 1.
+    bool combustion = false;   ///< Fuel/flame/smoke channels and heat release (implies heat).
+    CombustionSettings combustionConstants;
+
+    // --- Execution ---------------------------------------------------------------------------------
+    /// Worker threads of the arena the simulation owns; 0 = hardware concurrency. Ignored when the host
+    /// passes its own task_arena. Results are bit-identical for any value. Typical 2.
+    int threads = 0;
+    std::uint32_t maxVortons = 0;  ///< Capacity; 0 = unlimited (vectors may grow). Typical 0 or 16384.
+    std::uint32_t maxTracers = 0;  ///< Capacity; 0 = unlimited. Typical 0 or 262144.
+    bool trackJerk = true;         ///< Keep 3 past positions per vorton to report jerk (SPEC §8).
+};
+
+/// Checks every field; returns InvalidArgument naming the first bad field and its value.
+Status Validate(const Settings& settings);
+
+/// Names used by the CLI and scene files; Parse* return false for an unknown name.
+const char* ToString(VelocityMethod m);
+const char* ToString(Integrator m);
+const char* ToString(LeafMode m);
+const char* ToString(PoissonBoundary m);
+const char* ToString(Regrid m);
+bool Parse(const std::string& name, VelocityMethod* out);
+bool Parse(const std::string& name, Integrator* out);
+bool Parse(const std::string& name, LeafMode* out);
+bool Parse(const std::string& name, PoissonBoundary* out);
+bool Parse(const std::string& name, Regrid* out);
+
+}  // namespace vorton

@@ -1,0 +1,112 @@
+// SPDX-License-Identifier: MIT
+// The vorton simulation: vortons carry vorticity, induce velocity (Biot-Savart), and move themselves and
+// passive tracers. One Step() runs the pipeline of SPEC §2; see docs/architecture.md.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <oneapi/tbb/task_arena.h>
+
+#include "vorton/math.h"
+#include "vorton/settings.h"
+#include "vorton/span.h"
+#include "vorton/status.h"
+
+
+namespace vorton {
+
+/// One vortex particle to add. Vorticity omega (1/s), not angular velocity (omega/2).
+struct VortonDesc {
+    Vec3 position;        ///< m.
+    Vec3 vorticity;       ///< 1/s. Strength alpha = omega * 4/3 pi r^3.
+    float radius = 0.1f;  ///< m, > 0. Typical: lattice spacing * 0.62 (volume-equivalent sphere).
+    float temperature = 0.0f;  ///< K; 0 means ambient. Used only when Settings::heat.
+    float fuel = 0.0f;         ///< Fuel mass fraction in [0,1]. Used only when Settings::combustion.
+    float flame = 0.0f;        ///< Flame mass fraction in [0,1]; smoke = 1 - fuel - flame.
+};
+
+/// Invariants and measures of the current state (SPEC §9), summed in double, deterministically.
+struct Diagnostics {
+    double totalVorticity[3] = {0, 0, 0};  ///< Sum alpha (m^3/s).
+    double linearImpulse[3] = {0, 0, 0};   ///< I = 1/2 Sum x cross alpha.
+    double angularImpulse[3] = {0, 0, 0};  ///< A = 1/3 Sum x cross (x cross alpha).
+    double enstrophy = 0;                  ///< Sum |omega|^2 V.
+    double energy = 0;                     ///< E = Sum u . (x cross alpha) (Saffman), rho = 1.
+    double maxSpeed = 0;                   ///< max |u| over vortons and tracers (m/s).
+    double centroid[3] = {0, 0, 0};        ///< |omega|-weighted vorton centroid (m).
+    double jerkMean = 0;                   ///< Ensemble mean |jerk| over vortons (m/s^3); valid if jerkValid.
+    double jerkRms = 0;                    ///< RMS |jerk| over vortons.
+    bool jerkValid = false;                ///< False until four positions exist.
+};
+
+/// Per-phase timings of the last step (milliseconds of wall time; for profiling only).
+struct PhaseTimes {
+    static constexpr int kCount = 12;
+    double ms[kCount] = {};
+    static const char* Name(int i);  ///< "grid", "tree", "velocity", "stretching", ...
+};
+
+/// Result of Step(): ok, or what went wrong (capacity, non-finite state naming step and stage).
+struct StepStatus {
+    Status status;
+    int substeps = 1;
+    bool capacityReached = false;
+    bool ok() const { return status.ok(); }
+};
+
+class Simulation {
+public:
+    /// Validates `settings`; on error returns nullptr and fills *status. With `hostArena` all parallel
+    /// work runs in the host's arena (which must outlive the simulation); otherwise the simulation owns an
+    /// arena with settings.threads workers. The library never creates a tbb::global_control.
+    static std::unique_ptr<Simulation> Create(const Settings& settings, Status* status,
+                                              tbb::task_arena* hostArena = nullptr);
+    ~Simulation();
+    Simulation(const Simulation&) = delete;
+    Simulation& operator=(const Simulation&) = delete;
+
+    /// Adds vortons (all or nothing: on error nothing is added). Ids are assigned in order.
+    Status AddVortons(const VortonDesc* vortons, std::size_t count);
+    Status AddVortons(const std::vector<VortonDesc>& v) { return AddVortons(v.data(), v.size()); }
+    /// Adds passive tracers at rest (all or nothing).
+    Status AddTracers(const Vec3* positions, std::size_t count);
+    Status AddTracers(const std::vector<Vec3>& p) { return AddTracers(p.data(), p.size()); }
+
+    /// Advances by dt seconds (dt > 0, finite). Never throws; a non-finite state is reported, not kept
+    /// silently: the status names the step and the stage that produced it.
+    StepStatus Step(float dt);
+
+    const Settings& GetSettings() const;
+    std::size_t VortonCount() const;
+    std::size_t TracerCount() const;
+    std::uint64_t StepIndex() const;  ///< Steps taken so far.
+    double Time() const;              ///< Simulated seconds.
+
+    // Read-only views, valid until the next mutating call.
+    Vec3Span VortonPositions() const;
+    Vec3Span VortonVorticity() const;
+    Span<const float> VortonRadii() const;
+    Vec3Span VortonVelocities() const;  ///< Velocity used by the last step's advection (m/s).
+    Vec3Span TracerPositions() const;
+    Vec3Span TracerVelocities() const;
+
+    /// Velocity induced at arbitrary points by the current vortons (direct sum, mollified as last step).
+    void SampleVelocity(const Vec3* points, std::size_t count, Vec3* out) const;
+
+    /// 64-bit FNV-1a hash over the raw bytes of the whole state in id order.
+    std::uint64_t StateHash() const;
+    Diagnostics ComputeDiagnostics() const;
+    const PhaseTimes& LastPhaseTimes() const;
+
+    struct Impl;  ///< Private (src/core/simulation_impl.h).
+    Impl& GetImpl() { return *mImpl; }
+    const Impl& GetImpl() const { return *mImpl; }
+
+private:
+    explicit Simulation(std::unique_ptr<Impl> impl);
+    std::unique_ptr<Impl> mImpl;
+};
+
+}  // namespace vorton

@@ -1,0 +1,10 @@
+// SPDX-License-Identifier: MIT
+// Umbrella header of the Vorton library.
+#pragma once
+
+#include "vorton/distributions.h"
+#include "vorton/math.h"
+#include "vorton/settings.h"
+#include "vorton/simulation.h"
+#include "vorton/span.h"
+#include "vorton/status.h"

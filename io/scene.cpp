@@ -1,0 +1,391 @@
+// SPDX-License-Identifier: MIT
+// Scene file parser (nlohmann-json). Strict: unknown keys and bad values are errors naming the JSON path.
+#include "scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <dirent.h>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+namespace vorton::io {
+
+namespace {
+
+using nlohmann::json;
+
+// Error with a JSON path: thrown inside the parser only, converted to a Status at the boundary.
+struct PathError {
+    std::string message;
+};
+
+[[noreturn]] void Fail(const std::string& path, const std::string& what) { throw PathError{path + ": " + what}; }
+
+std::string Show(const json& v) {
+    std::string s = v.dump();
+    return s.size() > 60 ? s.substr(0, 57) + "..." : s;
+}
+
+// Reader over one JSON object: every key must be consumed, so a typo is reported.
+class Obj {
+public:
+    Obj(const json& j, std::string path) : mJ(j), mPath(std::move(path)) {
+        if (!j.is_object()) Fail(mPath, "expected an object, got " + Show(j));
+    }
+    ~Obj() noexcept(false) {
+        if (std::uncaught_exceptions()) return;
+        for (auto it = mJ.begin(); it != mJ.end(); ++it)
+            if (!mUsed.count(it.key())) Fail(mPath + "." + it.key(), "unknown key");
+    }
+    bool Has(const std::string& k) const { return mJ.contains(k); }
+    const json* Get(const std::string& k) {
+        mUsed.insert(k);
+        auto it = mJ.find(k);
+        return it == mJ.end() ? nullptr : &*it;
+    }
+    std::string Path(const std::string& k) const { return mPath + "." + k; }
+
+    double Number(const std::string& k, double def, double lo, double hi) {
+        const json* v = Get(k);
+        if (!v) return def;
+        if (!v->is_number()) Fail(Path(k), "expected a number, got " + Show(*v));
+        const double d = v->get<double>();
+        if (!std::isfinite(d) || d < lo || d > hi) {
+            char b[160];
+            std::snprintf(b, sizeof b, "value %s out of range [%g, %g]", Show(*v).c_str(), lo, hi);
+            Fail(Path(k), b);
+        }
+        return d;
+    }
+    long Int(const std::string& k, long def, long lo, long hi) {
+        const json* v = Get(k);
+        if (!v) return def;
+        if (!v->is_number_integer()) Fail(Path(k), "expected an integer, got " + Show(*v));
+        const long i = v->get<long>();
+        if (i < lo || i > hi) Fail(Path(k), "value " + Show(*v) + " out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+        return i;
+    }
+    bool Bool(const std::string& k, bool def) {
+        const json* v = Get(k);
+        if (!v) return def;
+        if (!v->is_boolean()) Fail(Path(k), "expected true or false, got " + Show(*v));
+        return v->get<bool>();
+    }
+    std::string String(const std::string& k, const std::string& def) {
+        const json* v = Get(k);
+        if (!v) return def;
+        if (!v->is_string()) Fail(Path(k), "expected a string, got " + Show(*v));
+        return v->get<std::string>();
+    }
+    Vec3 Vector(const std::string& k, Vec3 def) {
+        const json* v = Get(k);
+        if (!v) return def;
+        if (!v->is_array() || v->size() != 3) Fail(Path(k), "expected [x, y, z], got " + Show(*v));
+        Vec3 r;
+        for (int a = 0; a < 3; ++a) {
+            const json& e = (*v)[a];
+            if (!e.is_number() || !std::isfinite(e.get<double>()))
+                Fail(Path(k) + "[" + std::to_string(a) + "]", "expected a finite number, got " + Show(e));
+            r[a] = e.get<float>();
+        }
+        return r;
+    }
+    template <class E>
+    E Enum(const std::string& k, E def) {
+        const json* v = Get(k);
+        if (!v) return def;
+        if (!v->is_string()) Fail(Path(k), "expected a name, got " + Show(*v));
+        E e;
+        if (!Parse(v->get<std::string>(), &e)) Fail(Path(k), "unknown name " + Show(*v));
+        return e;
+    }
+
+private:
+    const json& mJ;
+    std::string mPath;
+    std::set<std::string> mUsed;
+};
+
+constexpr double kBig = 1e30;
+
+void ParseCombustion(const json& j, const std::string& path, Settings* s) {
+    s->combustion = true;
+    s->heat = true;
+    if (j.is_boolean()) {
+        s->combustion = j.get<bool>();
+        return;
+    }
+    Obj o(j, path);
+    CombustionSettings& c = s->combustionConstants;
+    c.activationTemperature = float(o.Number("activation_temperature", c.activationTemperature, 1e-6, kBig));
+    c.combustionRate = float(o.Number("combustion_rate", c.combustionRate, 0, kBig));
+    c.smokeTemperature = float(o.Number("smoke_temperature", c.smokeTemperature, 1e-6, kBig));
+    c.smokeRate = float(o.Number("smoke_rate", c.smokeRate, 0, kBig));
+    c.heatOfCombustion = float(o.Number("heat_of_combustion", c.heatOfCombustion, 0, kBig));
+    c.specificHeat = float(o.Number("specific_heat", c.specificHeat, 1e-6, kBig));
+}
+
+void ParseSimulation(const json& j, Scene* scene) {
+    Obj o(j, "$.simulation");
+    Settings& s = scene->settings;
+    scene->dt = float(o.Number("dt", scene->dt, 1e-9, 1e3));
+    if (o.Get("dt") && !(scene->dt > 0)) Fail("$.simulation.dt", "must be > 0");
+    scene->steps = int(o.Int("steps", scene->steps, 0, 100000000));
+    s.velocityMethod = o.Enum("velocity", s.velocityMethod);
+    if (const json* m = o.Get("mollify")) {
+        if (m->is_string() && m->get<std::string>() == "off")
+            s.mollify = 0.0f;
+        else if (m->is_number() && std::isfinite(m->get<double>()) && m->get<double>() > 0 && m->get<double>() <= 100)
+            s.mollify = m->get<float>();
+        else
+            Fail("$.simulation.mollify", "expected a number in (0, 100] or \"off\", got " + Show(*m));
+    }
+    s.theta = float(o.Number("theta", s.theta, 0, 2));
+    s.leaf = o.Enum("leaf", s.leaf);
+    s.poissonBoundary = o.Enum("poisson_bc", s.poissonBoundary);
+    s.poissonTolerance = float(o.Number("poisson_tolerance", s.poissonTolerance, 1e-12, 0.999));
+    s.poissonMaxCycles = int(o.Int("poisson_max_cycles", s.poissonMaxCycles, 1, 1000));
+    s.regrid = o.Enum("regrid", s.regrid);
+    s.integrator = o.Enum("integrator", s.integrator);
+    s.viscosity = float(o.Number("viscosity", s.viscosity, 0, kBig));
+    s.stretching = o.Bool("stretching", s.stretching);
+    s.stretchLimit = float(o.Number("stretch_limit", s.stretchLimit, 0, kBig));
+    s.ambientVelocity = o.Vector("ambient_velocity", s.ambientVelocity);
+    s.gravity = o.Vector("gravity", s.gravity);
+    s.ambientDensity = float(o.Number("ambient_density", s.ambientDensity, 1e-12, kBig));
+    s.ambientTemperature = float(o.Number("ambient_temperature", s.ambientTemperature, 1e-6, kBig));
+    s.heat = o.Bool("heat", s.heat);
+    s.diffusivity = float(o.Number("diffusivity", s.diffusivity, 0, kBig));
+    if (const json* b = o.Get("buoyancy")) {
+        // "buoyancy": gain (number) or true/false. Buoyancy needs temperature, so it enables heat.
+        if (b->is_boolean()) {
+            s.buoyancy = b->get<bool>();
+        } else if (b->is_number() && std::isfinite(b->get<double>())) {
+            s.buoyancy = true;
+            s.buoyancyGain = b->get<float>();
+        } else {
+            Fail("$.simulation.buoyancy", "expected a gain (number) or true/false, got " + Show(*b));
+        }
+        if (s.buoyancy) s.heat = true;
+    }
+    if (const json* c = o.Get("combustion")) ParseCombustion(*c, "$.simulation.combustion", &s);
+    s.threads = int(o.Int("threads", s.threads, 0, 256));
+    s.maxVortons = std::uint32_t(o.Int("max_vortons", s.maxVortons, 0, 4000000000L));
+    s.maxTracers = std::uint32_t(o.Int("max_tracers", s.maxTracers, 0, 4000000000L));
+    s.trackJerk = o.Bool("track_jerk", s.trackJerk);
+}
+
+VortonDistribution ParseVortonDist(const json& j, const std::string& path, float ambientT) {
+    Obj o(j, path);
+    VortonDistribution d;
+    const std::string type = o.String("type", "");
+    if (type == "ring") {
+        d.type = VortonDistribution::Type::Ring;
+        RingDesc& r = d.ring;
+        r.center = o.Vector("center", r.center);
+        r.axis = o.Vector("axis", r.axis);
+        if (Length(r.axis) == 0) Fail(o.Path("axis"), "must be non-zero");
+        r.radius = float(o.Number("radius", r.radius, 1e-9, kBig));
+        r.coreRadius = float(o.Number("core_radius", r.coreRadius, 1e-9, kBig));
+        if (!(r.coreRadius < r.radius)) Fail(o.Path("core_radius"), "must be smaller than radius");
+        const std::string prof = o.String("profile", "gaussian");
+        if (prof == "gaussian")
+            r.profile = RingProfile::Gaussian;
+        else if (prof == "uniform")
+            r.profile = RingProfile::Uniform;
+        else
+            Fail(o.Path("profile"), "unknown profile \"" + prof + "\" (gaussian or uniform)");
+        r.circulation = float(o.Number("circulation", r.circulation, -kBig, kBig));
+        r.count = int(o.Int("count", r.count, 1, 50000000));
+    } else if (type == "single") {
+        d.type = VortonDistribution::Type::Single;
+        const json* list = o.Get("vortons");
+        if (!list || !list->is_array()) Fail(o.Path("vortons"), "expected a list of vortons");
+        for (std::size_t i = 0; i < list->size(); ++i) {
+            Obj v((*list)[i], o.Path("vortons") + "[" + std::to_string(i) + "]");
+            VortonDesc vd;
+            vd.position = v.Vector("position", vd.position);
+            vd.vorticity = v.Vector("vorticity", vd.vorticity);
+            vd.radius = float(v.Number("radius", vd.radius, 1e-12, kBig));
+            vd.temperature = float(v.Number("temperature", ambientT, 1e-6, kBig));
+            vd.fuel = float(v.Number("fuel", 0, 0, 1));
+            vd.flame = float(v.Number("flame", 0, 0, 1));
+            d.singles.push_back(vd);
+        }
+    } else if (type == "gaussian-blob") {
+        d.type = VortonDistribution::Type::GaussianBlob;
+        GaussianBlobDesc& b = d.blob;
+        b.center = o.Vector("center", b.center);
+        b.radius = float(o.Number("radius", b.radius, 1e-9, kBig));
+        b.vorticity = o.Vector("vorticity", b.vorticity);
+        b.temperatureExcess = float(o.Number("temperature", 0, -kBig, kBig));
+        b.count = int(o.Int("count", b.count, 1, 50000000));
+    } else if (type == "noise-box") {
+        d.type = VortonDistribution::Type::NoiseBox;
+        NoiseBoxDesc& n = d.noise;
+        n.min = o.Vector("min", n.min);
+        n.max = o.Vector("max", n.max);
+        n.count = int(o.Int("count", n.count, 1, 50000000));
+        n.magnitude = float(o.Number("magnitude", n.magnitude, 0, kBig));
+        n.seed = std::uint64_t(o.Int("seed", 1, 0, 1L << 62));
+    } else {
+        Fail(o.Path("type"), type.empty() ? "missing distribution type" : "unknown distribution type \"" + type + "\"");
+    }
+    return d;
+}
+
+TracerDistribution ParseTracerDist(const json& j, const std::string& path) {
+    Obj o(j, path);
+    TracerDistribution d;
+    const std::string type = o.String("type", "");
+    if (type != "box") Fail(o.Path("type"), type.empty() ? "missing distribution type" : "unknown tracer distribution \"" + type + "\"");
+    d.min = o.Vector("min", d.min);
+    d.max = o.Vector("max", d.max);
+    for (int a = 0; a < 3; ++a)
+        if (d.max[a] < d.min[a]) Fail(o.Path("max"), "must be >= min on every axis");
+    d.count = int(o.Int("count", d.count, 0, 100000000));
+    return d;
+}
+
+}  // namespace
+
+Status ParseScene(const std::string& text, const std::string& source, Scene* out) {
+    Scene scene;
+    try {
+        json j;
+        try {
+            j = json::parse(text);
+        } catch (const json::parse_error& e) {
+            return Status::Invalid(source + ": malformed JSON: " + e.what());
+        }
+        Obj root(j, "$");
+        scene.name = root.String("name", scene.name);
+        if (const json* s = root.Get("simulation")) ParseSimulation(*s, &scene);
+        const json* v = root.Get("vortons");
+        if (v) {
+            if (!v->is_array()) Fail("$.vortons", "expected a list of distributions");
+            for (std::size_t i = 0; i < v->size(); ++i)
+                scene.vortons.push_back(ParseVortonDist((*v)[i], "$.vortons[" + std::to_string(i) + "]",
+                                                        scene.settings.ambientTemperature));
+        }
+        if (const json* t = root.Get("tracers")) {
+            if (!t->is_array()) Fail("$.tracers", "expected a list of distributions");
+            for (std::size_t i = 0; i < t->size(); ++i)
+                scene.tracers.push_back(ParseTracerDist((*t)[i], "$.tracers[" + std::to_string(i) + "]"));
+        }
+    } catch (const PathError& e) {
+        return Status::Invalid(source + ": " + e.message);
+    } catch (const std::exception& e) {
+        return Status::Invalid(source + ": " + e.what());
+    }
+    const Status st = Validate(scene.settings);
+    if (!st.ok()) return Status::Invalid(source + ": " + st.message);
+    *out = std::move(scene);
+    return {};
+}
+
+std::string SceneDirectory() {
+    const char* env = std::getenv("VORTON_SCENES");
+    return env && *env ? env : VORTON_SCENE_DIR;
+}
+
+std::vector<std::string> BuiltinScenes() {
+    std::vector<std::string> names;
+    if (DIR* d = opendir(SceneDirectory().c_str())) {
+        while (dirent* e = readdir(d)) {
+            const std::string n = e->d_name;
+            if (n.size() > 5 && n.compare(n.size() - 5, 5, ".json") == 0) names.push_back(n.substr(0, n.size() - 5));
+        }
+        closedir(d);
+    }
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+Status LoadScene(const std::string& nameOrPath, Scene* out) {
+    std::string path = nameOrPath;
+    const bool isFile = path.find('/') != std::string::npos || (path.size() > 5 && path.compare(path.size() - 5, 5, ".json") == 0);
+    if (!isFile) path = SceneDirectory() + "/" + nameOrPath + ".json";
+    std::ifstream f(path);
+    if (!f) {
+        if (!isFile) {
+            std::string list;
+            for (const auto& n : BuiltinScenes()) list += (list.empty() ? "" : ", ") + n;
+            return Status::Invalid("--scene " + nameOrPath + ": unknown scene (built-in: " + list + ")");
+        }
+        return Status::Invalid("--scene " + nameOrPath + ": cannot read file");
+    }
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ParseScene(ss.str(), path, out);
+}
+
+Status BuildParticles(const Scene& scene, long vortonCount, long tracerCount, std::vector<VortonDesc>* vortons,
+                      std::vector<Vec3>* tracers) {
+    long scalable = 0;
+    for (const auto& d : scene.vortons) {
+        using T = VortonDistribution::Type;
+        scalable += d.type == T::Ring ? d.ring.count : d.type == T::GaussianBlob ? d.blob.count
+                                                  : d.type == T::NoiseBox      ? d.noise.count
+                                                                               : 0;
+    }
+    const double vscale = vortonCount > 0 && scalable > 0 ? double(vortonCount) / double(scalable) : 1.0;
+    auto scaled = [&](int c) { return std::max(1, int(std::lround(c * vscale))); };
+    const float t0 = scene.settings.ambientTemperature;
+    for (const auto& d : scene.vortons) {
+        Status st;
+        switch (d.type) {
+            case VortonDistribution::Type::Ring: {
+                RingDesc r = d.ring;
+                r.count = scaled(r.count);
+                st = MakeRing(r, t0, vortons);
+                break;
+            }
+            case VortonDistribution::Type::GaussianBlob: {
+                GaussianBlobDesc b = d.blob;
+                b.count = scaled(b.count);
+                st = MakeGaussianBlob(b, t0, vortons);
+                break;
+            }
+            case VortonDistribution::Type::NoiseBox: {
+                NoiseBoxDesc n = d.noise;
+                n.count = scaled(n.count);
+                st = MakeNoiseBox(n, vortons);
+                break;
+            }
+            case VortonDistribution::Type::Single:
+                vortons->insert(vortons->end(), d.singles.begin(), d.singles.end());
+                break;
+        }
+        if (!st.ok()) return st;
+    }
+    long tracerTotal = 0;
+    for (const auto& d : scene.tracers) tracerTotal += d.count;
+    const double tscale = tracerCount >= 0 && tracerTotal > 0 ? double(tracerCount) / double(tracerTotal) : 1.0;
+    for (const auto& d : scene.tracers) {
+        const int c = tracerCount >= 0 ? int(std::lround(d.count * tscale)) : d.count;
+        const Status st = MakeTracerBox(d.min, d.max, c, tracers);
+        if (!st.ok()) return st;
+    }
+    return {};
+}
+
+std::unique_ptr<Simulation> CreateSimulation(const Scene& scene, long vortonCount, long tracerCount, Status* status,
+                                             tbb::task_arena* hostArena) {
+    std::vector<VortonDesc> v;
+    std::vector<Vec3> t;
+    Status st = BuildParticles(scene, vortonCount, tracerCount, &v, &t);
+    std::unique_ptr<Simulation> sim;
+    if (st.ok()) sim = Simulation::Create(scene.settings, &st, hostArena);
+    if (st.ok()) st = sim->AddVortons(v);
+    if (st.ok()) st = sim->AddTracers(t);
+    if (status) *status = st;
+    return st.ok() ? std::move(sim) : nullptr;
+}
+
+}  // namespace vorton::io

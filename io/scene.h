@@ -1,0 +1,54 @@
+// SPDX-License-Identifier: MIT
+// JSON scene files (docs/scene-format.md). Shared by the demo, the tests and the benchmark so that one
+// scene gives one hash everywhere. Errors name the JSON path and the bad value.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "vorton/vorton.h"
+
+namespace vorton::io {
+
+/// One vorton distribution of a scene, kept as a description so counts can be overridden (--vortons).
+struct VortonDistribution {
+    enum class Type { Ring, Single, GaussianBlob, NoiseBox } type = Type::Ring;
+    RingDesc ring;
+    GaussianBlobDesc blob;
+    NoiseBoxDesc noise;
+    std::vector<VortonDesc> singles;
+};
+
+struct TracerDistribution {
+    Vec3 min{-1, -1, -1}, max{1, 1, 1};
+    int count = 0;
+};
+
+struct Scene {
+    std::string name = "scene";
+    Settings settings;
+    float dt = 1.0f / 30.0f;  ///< Step in s.
+    int steps = 300;          ///< Default run length.
+    std::vector<VortonDistribution> vortons;
+    std::vector<TracerDistribution> tracers;
+};
+
+/// Parses scene JSON text; `source` names the text in messages (a file name).
+Status ParseScene(const std::string& text, const std::string& source, Scene* out);
+/// Loads a file, or a built-in name ("ring" -> <scene dir>/ring.json).
+Status LoadScene(const std::string& nameOrPath, Scene* out);
+/// Directory of the built-in scenes (VORTON_SCENE_DIR, overridable with the env var VORTON_SCENES).
+std::string SceneDirectory();
+/// Names of the built-in scenes (files in the scene directory), sorted.
+std::vector<std::string> BuiltinScenes();
+
+/// Generates the particles. vortonCount / tracerCount > 0 rescale the distributions' counts so that the
+/// totals are about that number (single vortons are kept as they are).
+Status BuildParticles(const Scene& scene, long vortonCount, long tracerCount, std::vector<VortonDesc>* vortons,
+                      std::vector<Vec3>* tracers);
+
+/// Convenience: create a simulation from a scene (settings + particles).
+std::unique_ptr<Simulation> CreateSimulation(const Scene& scene, long vortonCount, long tracerCount, Status* status,
+                                             tbb::task_arena* hostArena = nullptr);
+
+}  // namespace vorton::io

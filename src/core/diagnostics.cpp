@@ -1,0 +1,217 @@
+// SPDX-License-Identifier: MIT
+// Diagnostics in double precision, summed by deterministic recursive halving (SPEC §12).
+//   total vorticity  Sum alpha,            linear impulse  I = 1/2 Sum x cross alpha,
+//   angular impulse  A = 1/3 Sum x cross (x cross alpha),   enstrophy  Sum |omega|^2 V,
+//   energy           E = Sum u . (x cross alpha)  (Saffman, "Vortex Dynamics" §3.2, fluid at rest at infinity).
+#include "core/diagnostics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "core/parallel.h"
+
+namespace vorton::detail {
+
+namespace {
+
+constexpr double kFourThirdsPi = 4.18879020478639098;
+
+struct Sums {
+    double w[3] = {0, 0, 0}, li[3] = {0, 0, 0}, ai[3] = {0, 0, 0}, cen[3] = {0, 0, 0};
+    double enstrophy = 0, energy = 0, weight = 0, maxSpeed = 0;
+};
+
+Sums Combine(const Sums& a, const Sums& b) {
+    Sums r;
+    for (int k = 0; k < 3; ++k) {
+        r.w[k] = a.w[k] + b.w[k];
+        r.li[k] = a.li[k] + b.li[k];
+        r.ai[k] = a.ai[k] + b.ai[k];
+        r.cen[k] = a.cen[k] + b.cen[k];
+    }
+    r.enstrophy = a.enstrophy + b.enstrophy;
+    r.energy = a.energy + b.energy;
+    r.weight = a.weight + b.weight;
+    r.maxSpeed = std::max(a.maxSpeed, b.maxSpeed);
+    return r;
+}
+
+void CrossD(const double a[3], const double b[3], double out[3]) {
+    out[0] = a[1] * b[2] - a[2] * b[1];
+    out[1] = a[2] * b[0] - a[0] * b[2];
+    out[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+double MaxSpeed(const Vec3Array& u, std::size_t b, std::size_t e) {
+    double m = 0;
+    for (std::size_t i = b; i < e; ++i) m = std::max(m, double(Length(u.get(i))));
+    return m;
+}
+
+}  // namespace
+
+Diagnostics ComputeDiagnostics(const Simulation::Impl& sim) {
+    Diagnostics d;
+    const std::size_t n = sim.pos.size();
+    const bool haveVel = sim.vel.size() == n;
+    auto leaf = [&](std::size_t b, std::size_t e) {
+        Sums s;
+        for (std::size_t i = b; i < e; ++i) {
+            const double r = sim.radius[i];
+            const double v = kFourThirdsPi * r * r * r;
+            const double x[3] = {sim.pos.x[i], sim.pos.y[i], sim.pos.z[i]};
+            const double w[3] = {sim.vort.x[i], sim.vort.y[i], sim.vort.z[i]};
+            const double a[3] = {w[0] * v, w[1] * v, w[2] * v};
+            double xa[3], xxa[3];
+            CrossD(x, a, xa);
+            CrossD(x, xa, xxa);
+            const double wmag = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+            for (int k = 0; k < 3; ++k) {
+                s.w[k] += a[k];
+                s.li[k] += 0.5 * xa[k];
+                s.ai[k] += xxa[k] / 3.0;
+                s.cen[k] += wmag * x[k];
+            }
+            s.weight += wmag;
+            s.enstrophy += wmag * wmag * v;
+            if (haveVel) {
+                const double u[3] = {sim.vel.x[i], sim.vel.y[i], sim.vel.z[i]};
+                s.energy += u[0] * xa[0] + u[1] * xa[1] + u[2] * xa[2];
+                s.maxSpeed = std::max(s.maxSpeed, std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
+            }
+        }
+        return s;
+    };
+    const Sums s = sim.arena->execute([&] { return ReduceHalving<Sums>(0, n, 2048, leaf, Combine); });
+    for (int k = 0; k < 3; ++k) {
+        d.totalVorticity[k] = s.w[k];
+        d.linearImpulse[k] = s.li[k];
+        d.angularImpulse[k] = s.ai[k];
+        d.centroid[k] = s.weight > 0 ? s.cen[k] / s.weight : 0.0;
+    }
+    d.enstrophy = s.enstrophy;
+    d.energy = s.energy;
+    double tmax = 0;
+    if (sim.tracerVel.size() == sim.tracerPos.size() && sim.tracerVel.size() > 0)
+        tmax = sim.arena->execute([&] {
+            return ReduceHalving<double>(0, sim.tracerVel.size(), 8192,
+                                         [&](std::size_t b, std::size_t e) { return MaxSpeed(sim.tracerVel, b, e); },
+                                         [](double a, double b) { return std::max(a, b); });
+        });
+    d.maxSpeed = std::max(s.maxSpeed, tmax);
+    d.jerkMean = sim.jerk.jerkMean;
+    d.jerkRms = sim.jerk.jerkRms;
+    d.jerkValid = sim.jerk.jerkValid;
+    return d;
+}
+
+void UpdateJerk(Simulation::Impl& sim, float dt) {
+    const std::size_t n = sim.pos.size();
+    if (!sim.settings.trackJerk) return;
+    if (sim.hist[0].size() != n) sim.histCount = 0;  // particles were added or removed: restart history
+    sim.jerk.jerkValid = false;
+    if (sim.histCount >= 3 && n > 0) {
+        const double inv = 1.0 / (double(dt) * dt * dt);
+        struct J {
+            double sum = 0, sum2 = 0;
+        };
+        const J j = ReduceHalving<J>(
+            0, n, 2048,
+            [&](std::size_t b, std::size_t e) {
+                J r;
+                for (std::size_t i = b; i < e; ++i) {
+                    double m2 = 0;
+                    for (int a = 0; a < 3; ++a) {
+                        const std::vector<float>* c[4] = {
+                            a == 0 ? &sim.pos.x : a == 1 ? &sim.pos.y : &sim.pos.z,
+                            a == 0 ? &sim.hist[0].x : a == 1 ? &sim.hist[0].y : &sim.hist[0].z,
+                            a == 0 ? &sim.hist[1].x : a == 1 ? &sim.hist[1].y : &sim.hist[1].z,
+                            a == 0 ? &sim.hist[2].x : a == 1 ? &sim.hist[2].y : &sim.hist[2].z};
+                        const double d3 = double((*c[0])[i]) - 3.0 * (*c[1])[i] + 3.0 * (*c[2])[i] - (*c[3])[i];
+                        m2 += d3 * d3;
+                    }
+                    const double m = std::sqrt(m2) * inv;
+                    r.sum += m;
+                    r.sum2 += m * m;
+                }
+                return r;
+            },
+            [](const J& a, const J& b) { return J{a.sum + b.sum, a.sum2 + b.sum2}; });
+        sim.jerk.jerkMean = j.sum / double(n);
+        sim.jerk.jerkRms = std::sqrt(j.sum2 / double(n));
+        sim.jerk.jerkValid = true;
+    }
+    // Shift history: hist[2] <- hist[1] <- hist[0] <- pos (swap buffers, no allocation after warm-up).
+    std::swap(sim.hist[2], sim.hist[1]);
+    std::swap(sim.hist[1], sim.hist[0]);
+    sim.hist[0].resize(n);
+    std::copy(sim.pos.x.begin(), sim.pos.x.end(), sim.hist[0].x.begin());
+    std::copy(sim.pos.y.begin(), sim.pos.y.end(), sim.hist[0].y.begin());
+    std::copy(sim.pos.z.begin(), sim.pos.z.end(), sim.hist[0].z.begin());
+    sim.histCount = std::min(sim.histCount + 1, 3);
+}
+
+namespace {
+
+struct Fnv {
+    std::uint64_t h = 1469598103934665603ull;
+    void Bytes(const void* p, std::size_t n) {
+        const auto* b = static_cast<const unsigned char*>(p);
+        for (std::size_t i = 0; i < n; ++i) {
+            h ^= b[i];
+            h *= 1099511628211ull;
+        }
+    }
+    template <class T>
+    void Value(const T& v) {
+        Bytes(&v, sizeof v);
+    }
+};
+
+}  // namespace
+
+std::uint64_t HashState(const Simulation::Impl& sim) {
+    Fnv f;
+    f.Value(sim.step);
+    f.Value(sim.time);
+    const std::uint64_t nv = sim.pos.size(), nt = sim.tracerPos.size();
+    f.Value(nv);
+    for (std::size_t i = 0; i < nv; ++i) {
+        f.Value(sim.pos.x[i]);
+        f.Value(sim.pos.y[i]);
+        f.Value(sim.pos.z[i]);
+        f.Value(sim.vort.x[i]);
+        f.Value(sim.vort.y[i]);
+        f.Value(sim.vort.z[i]);
+        f.Value(sim.radius[i]);
+        if (!sim.temperature.empty()) f.Value(sim.temperature[i]);
+        if (!sim.fuel.empty()) f.Value(sim.fuel[i]);
+        if (!sim.flame.empty()) f.Value(sim.flame[i]);
+    }
+    f.Value(nt);
+    for (std::size_t i = 0; i < nt; ++i) {
+        f.Value(sim.tracerPos.x[i]);
+        f.Value(sim.tracerPos.y[i]);
+        f.Value(sim.tracerPos.z[i]);
+        if (sim.tracerVel.size() == nt) {
+            f.Value(sim.tracerVel.x[i]);
+            f.Value(sim.tracerVel.y[i]);
+            f.Value(sim.tracerVel.z[i]);
+        }
+    }
+    return f.h;
+}
+
+std::size_t FirstNonFinite(const std::vector<float>& a) {
+    for (std::size_t i = 0; i < a.size(); ++i)
+        if (!std::isfinite(a[i])) return i;
+    return std::numeric_limits<std::size_t>::max();
+}
+
+std::size_t FirstNonFinite(const Vec3Array& a) {
+    return std::min({FirstNonFinite(a.x), FirstNonFinite(a.y), FirstNonFinite(a.z)});
+}
+
+}  // namespace vorton::detail

@@ -1,0 +1,83 @@
+// SPDX-License-Identifier: MIT
+// Private state of a Simulation: structure-of-arrays particles, the per-step grid and the scratch
+// buffers of every stage (kept across steps so that a step allocates nothing after warm-up).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <oneapi/tbb/task_arena.h>
+
+#include "core/arrays.h"
+#include "grid/uniform_grid.h"
+#include "velocity/kernel.h"
+#include "velocity/poisson.h"
+#include "velocity/treecode.h"
+#include "vorton/simulation.h"
+
+namespace vorton {
+
+/// Indices into PhaseTimes::ms (names in simulation.cpp).
+enum Phase : int {
+    kPhaseGrid = 0,
+    kPhaseTree,
+    kPhaseVelocity,
+    kPhaseStretching,
+    kPhaseBaroclinic,
+    kPhaseCombustion,
+    kPhasePse,
+    kPhaseHeat,
+    kPhaseAdvectVortons,
+    kPhaseAdvectTracers,
+    kPhaseBodies,
+    kPhaseEmit,
+};
+
+/// Everything the velocity stage produces in one evaluation and the later stages reuse.
+struct VelocityContext {
+    detail::UniformGrid grid;          ///< Grid fitted this step (partition grid for PSE, sampling grid).
+    detail::UniformGrid velocityGrid;  ///< Grid the node velocity lives on (== grid except Poisson expanded).
+    float coreLength = 0.0f;           ///< Mollified core radius L*h this step (0 when mollify is off).
+    detail::SourceSet sources;
+    detail::SourceSet picSources;      ///< One temporary source per grid node (regrid pic).
+    detail::Vec3Array nodePositions;
+    detail::Vec3Array nodeVelocity;    ///< Valid when hasNodeVelocity.
+    bool hasNodeVelocity = false;
+    std::vector<float> nodeJacobian[9];  ///< d u_a / d x_b at nodes (stretching), when computed.
+    bool hasNodeJacobian = false;
+    detail::TreeCodePtr tree;
+    detail::PoissonSolverPtr poisson;
+    detail::PoissonReport poissonReport;
+    detail::Vec3Array scratchTargets, scratchVelocity;
+    std::vector<std::uint32_t> outsideIndex;  ///< Particles outside the grid (evaluated directly).
+};
+
+struct Simulation::Impl {
+    Settings settings;
+    std::unique_ptr<tbb::task_arena> ownArena;
+    tbb::task_arena* arena = nullptr;
+
+    // Vortons (id = index; removal compacts stably so id order is preserved).
+    detail::Vec3Array pos, vort, vel;
+    std::vector<float> radius;
+    std::vector<float> temperature;  ///< Allocated only when settings.heat (K).
+    std::vector<float> fuel, flame;  ///< Allocated only when settings.combustion.
+
+    // Jerk history: positions after the previous three steps (hist[0] newest).
+    detail::Vec3Array hist[3];
+    int histCount = 0;
+    Diagnostics jerk;
+
+    // Tracers.
+    detail::Vec3Array tracerPos, tracerVel;
+
+    std::uint64_t step = 0;
+    double time = 0.0;
+
+    VelocityContext velocity;
+    detail::Vec3Array midPos, midTracerPos, vel0, tracerVel0;  ///< Midpoint integrator scratch.
+    PhaseTimes times;
+};
+
+}  // namespace vorton

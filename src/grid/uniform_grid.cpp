@@ -1,0 +1,277 @@
+// SPDX-License-Identifier: MIT
+// Uniform grid fitting, trilinear interpolation/splatting and the central-difference Jacobian.
+#include "grid/uniform_grid.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/parallel.h"
+
+namespace vorton::detail {
+
+namespace {
+
+int NextPow2(double x) {
+    int n = 1;
+    while (n < x && n < (1 << 20)) n <<= 1;
+    return n;
+}
+
+// Robust bounds along one axis: the box spanned by the 1 % and 99 % quantiles, widened by 4x its width
+// on both sides. Everything inside counts; a stray particle 1e6 units away does not.
+void RobustRange(std::vector<float>& scratch, float* lo, float* hi) {
+    const std::size_t n = scratch.size();
+    if (n < 64) {
+        auto mm = std::minmax_element(scratch.begin(), scratch.end());
+        *lo = *mm.first;
+        *hi = *mm.second;
+        return;
+    }
+    const std::size_t i0 = n / 100, i1 = n - 1 - n / 100;
+    std::nth_element(scratch.begin(), scratch.begin() + i0, scratch.end());
+    const float q0 = scratch[i0];
+    std::nth_element(scratch.begin(), scratch.begin() + i1, scratch.end());
+    const float q1 = scratch[i1];
+    const float w = std::max(q1 - q0, 1e-6f * (std::fabs(q0) + std::fabs(q1)) + 1e-30f);
+    const float allowLo = q0 - 4.0f * w, allowHi = q1 + 4.0f * w;
+    float mn = q1, mx = q0;
+    for (float v : scratch)
+        if (v >= allowLo && v <= allowHi) {
+            mn = std::min(mn, v);
+            mx = std::max(mx, v);
+        }
+    *lo = mn;
+    *hi = mx;
+}
+
+}  // namespace
+
+double UniformGrid::CellMeasure(int* activeAxes) const {
+    double m = 1.0;
+    int active = 0;
+    for (int a = 0; a < 3; ++a)
+        if (!Collapsed(a)) {
+            m *= cell[a];
+            ++active;
+        }
+    if (activeAxes) *activeAxes = active;
+    return active ? m : 0.0;
+}
+
+bool UniformGrid::Contains(Vec3 p) const {
+    const Vec3 mx = Max();
+    for (int a = 0; a < 3; ++a) {
+        if (Collapsed(a)) continue;
+        if (!(p[a] >= min[a] && p[a] <= mx[a])) return false;
+    }
+    return true;
+}
+
+Stencil UniformGrid::StencilAt(Vec3 p) const {
+    int i0[3];
+    float f[3];
+    for (int a = 0; a < 3; ++a) {
+        if (Collapsed(a)) {
+            i0[a] = 0;
+            f[a] = 0.0f;
+            continue;
+        }
+        const float t = (p[a] - min[a]) / cell[a];
+        int i = int(std::floor(t));
+        i = std::clamp(i, 0, nodes[a] - 2);
+        i0[a] = i;
+        f[a] = std::clamp(t - float(i), 0.0f, 1.0f);
+    }
+    Stencil s;
+    int c = 0;
+    for (int dk = 0; dk < 2; ++dk)
+        for (int dj = 0; dj < 2; ++dj)
+            for (int di = 0; di < 2; ++di, ++c) {
+                const int i = std::min(i0[0] + di, nodes[0] - 1);
+                const int j = std::min(i0[1] + dj, nodes[1] - 1);
+                const int k = std::min(i0[2] + dk, nodes[2] - 1);
+                const float wx = di ? f[0] : 1.0f - f[0];
+                const float wy = dj ? f[1] : 1.0f - f[1];
+                const float wz = dk ? f[2] : 1.0f - f[2];
+                // On a collapsed axis the "upper" node has weight f = 0, so it adds nothing.
+                s.index[c] = Index(i, j, k);
+                s.weight[c] = wx * wy * wz;
+            }
+    return s;
+}
+
+void UniformGrid::NodePositions(Vec3Array* out) const {
+    out->resize(NodeCount());
+    for (int k = 0; k < nodes[2]; ++k)
+        for (int j = 0; j < nodes[1]; ++j)
+            for (int i = 0; i < nodes[0]; ++i) out->set(Index(i, j, k), NodePosition(i, j, k));
+}
+
+UniformGrid FitGrid(const Vec3Array& points, const Vec3Array* extra, std::size_t targetCells, float margin) {
+    UniformGrid g;
+    const std::size_t n = points.size() + (extra ? extra->size() : 0);
+    if (n == 0) return g;
+    float lo[3], hi[3];
+    std::vector<float> scratch;
+    scratch.reserve(n);
+    for (int a = 0; a < 3; ++a) {
+        const std::vector<float>* axis[2] = {a == 0 ? &points.x : a == 1 ? &points.y : &points.z,
+                                             extra ? (a == 0 ? &extra->x : a == 1 ? &extra->y : &extra->z) : nullptr};
+        scratch.clear();
+        for (auto* v : axis)
+            if (v) scratch.insert(scratch.end(), v->begin(), v->end());
+        RobustRange(scratch, &lo[a], &hi[a]);
+    }
+    const float maxExtent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+    bool active[3];
+    double measure = 1.0;
+    int activeCount = 0;
+    float ext[3];
+    for (int a = 0; a < 3; ++a) {
+        // An axis with no extent (all particles in one plane) collapses: the scene is 2-D there.
+        active[a] = (hi[a] - lo[a]) > 1e-6f * maxExtent && maxExtent > 0.0f;
+        if (active[a]) {
+            lo[a] -= margin;
+            hi[a] += margin;
+            ext[a] = hi[a] - lo[a];
+            measure *= ext[a];
+            ++activeCount;
+        } else {
+            ext[a] = 0.0f;
+        }
+    }
+    g.min = {lo[0], lo[1], lo[2]};
+    if (activeCount == 0) {
+        // Every particle at one point: a single node; interpolation returns that node's value.
+        for (int a = 0; a < 3; ++a) {
+            g.nodes[a] = 1;
+            g.cell[a] = 0.0f;
+        }
+        return g;
+    }
+    const double cells = double(std::max<std::size_t>(targetCells, 1));
+    const double h = std::pow(measure / cells, 1.0 / activeCount);
+    int dims[3];
+    for (int a = 0; a < 3; ++a) dims[a] = active[a] ? NextPow2(std::max(1.0, std::ceil(ext[a] / h))) : 1;
+    // Reference rule: halve all axes while the total is at least 8x the target.
+    while (double(dims[0]) * dims[1] * dims[2] >= 8.0 * cells && (dims[0] > 1 || dims[1] > 1 || dims[2] > 1))
+        for (int a = 0; a < 3; ++a) dims[a] = std::max(1, dims[a] / 2);
+    for (int a = 0; a < 3; ++a) {
+        if (active[a]) {
+            dims[a] = std::max(dims[a], 1);
+            g.nodes[a] = dims[a] + 1;
+            g.cell[a] = ext[a] / float(dims[a]);
+        } else {
+            g.nodes[a] = 1;
+            g.cell[a] = 0.0f;
+        }
+    }
+    return g;
+}
+
+Vec3 Interpolate(const UniformGrid& g, const Vec3Array& field, Vec3 p) {
+    const Stencil s = g.StencilAt(p);
+    Vec3 r{0, 0, 0};
+    for (int c = 0; c < 8; ++c) {
+        const std::size_t i = s.index[c];
+        const float w = s.weight[c];
+        r.x += w * field.x[i];
+        r.y += w * field.y[i];
+        r.z += w * field.z[i];
+    }
+    return r;
+}
+
+float InterpolateScalar(const UniformGrid& g, const std::vector<float>& field, Vec3 p) {
+    const Stencil s = g.StencilAt(p);
+    float r = 0.0f;
+    for (int c = 0; c < 8; ++c) r += s.weight[c] * field[s.index[c]];
+    return r;
+}
+
+void NodeJacobian(const UniformGrid& g, const Vec3Array& field, std::vector<float> (&jac)[9]) {
+    const std::size_t n = g.NodeCount();
+    for (auto& j : jac) j.resize(n);
+    const std::vector<float>* comp[3] = {&field.x, &field.y, &field.z};
+    const int nk = g.nodes[2];
+    ParallelChunks(std::size_t(nk), 1, [&](std::size_t kb, std::size_t ke) {
+        for (int k = int(kb); k < int(ke); ++k)
+            for (int j = 0; j < g.nodes[1]; ++j)
+                for (int i = 0; i < g.nodes[0]; ++i) {
+                    const int idx3[3] = {i, j, k};
+                    const std::size_t c = g.Index(i, j, k);
+                    for (int b = 0; b < 3; ++b) {
+                        if (g.Collapsed(b)) {
+                            for (int a = 0; a < 3; ++a) jac[a * 3 + b][c] = 0.0f;
+                            continue;
+                        }
+                        int lo[3] = {i, j, k}, hi[3] = {i, j, k};
+                        lo[b] = std::max(idx3[b] - 1, 0);
+                        hi[b] = std::min(idx3[b] + 1, g.nodes[b] - 1);
+                        const std::size_t il = g.Index(lo[0], lo[1], lo[2]);
+                        const std::size_t ih = g.Index(hi[0], hi[1], hi[2]);
+                        const float inv = 1.0f / (float(hi[b] - lo[b]) * g.cell[b]);
+                        for (int a = 0; a < 3; ++a) jac[a * 3 + b][c] = ((*comp[a])[ih] - (*comp[a])[il]) * inv;
+                    }
+                }
+    });
+}
+
+void InterpolateJacobian(const UniformGrid& g, const std::vector<float> (&jac)[9], Vec3 p, float out[9]) {
+    const Stencil s = g.StencilAt(p);
+    for (int m = 0; m < 9; ++m) {
+        float r = 0.0f;
+        for (int c = 0; c < 8; ++c) r += s.weight[c] * jac[m][s.index[c]];
+        out[m] = r;
+    }
+}
+
+void SplatScalar(const UniformGrid& g, const Vec3Array& pos, const std::vector<float>& values,
+                 std::vector<float>* field) {
+    field->resize(g.NodeCount(), 0.0f);
+    for (std::size_t p = 0; p < pos.size(); ++p) {
+        const Stencil s = g.StencilAt(pos.get(p));
+        for (int c = 0; c < 8; ++c) (*field)[s.index[c]] += s.weight[c] * values[p];
+    }
+}
+
+void SplatVec3(const UniformGrid& g, const Vec3Array& pos, const Vec3Array& values, Vec3Array* field) {
+    field->resize(g.NodeCount());
+    const std::size_t np = pos.size();
+    // Bin particles by the z-cell of their stencil (stable counting sort keeps particle order).
+    const int slabs = std::max(1, g.nodes[2] - 1);
+    std::vector<std::uint32_t> start(slabs + 1, 0), order(np);
+    std::vector<int> slabOf(np);
+    for (std::size_t p = 0; p < np; ++p) {
+        int k = 0;
+        if (!g.Collapsed(2)) k = std::clamp(int(std::floor((pos.z[p] - g.min.z) / g.cell[2])), 0, slabs - 1);
+        slabOf[p] = k;
+        ++start[k + 1];
+    }
+    for (int s = 0; s < slabs; ++s) start[s + 1] += start[s];
+    {
+        std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+        for (std::size_t p = 0; p < np; ++p) order[fill[slabOf[p]]++] = std::uint32_t(p);
+    }
+    // Slab s writes node layers s and s+1: even slabs never overlap each other, nor do odd slabs.
+    for (int phase = 0; phase < 2; ++phase) {
+        const std::size_t count = std::size_t((slabs - phase + 1) / 2);
+        ParallelChunks(count, 1, [&](std::size_t b, std::size_t e) {
+            for (std::size_t t = b; t < e; ++t) {
+                const int s = int(2 * t) + phase;
+                for (std::uint32_t o = start[s]; o < start[s + 1]; ++o) {
+                    const std::uint32_t p = order[o];
+                    const Stencil st = g.StencilAt(pos.get(p));
+                    for (int c = 0; c < 8; ++c) {
+                        const float w = st.weight[c];
+                        field->x[st.index[c]] += w * values.x[p];
+                        field->y[st.index[c]] += w * values.y[p];
+                        field->z[st.index[c]] += w * values.z[p];
+                    }
+                }
+            }
+        });
+    }
+}
+
+}  // namespace vorton::detail

@@ -1,0 +1,17 @@
+// SPDX-License-Identifier: MIT
+// Advection (SPEC §2 step 6): x += u dt for vortons and tracers; Euler or explicit midpoint.
+#pragma once
+
+#include "core/simulation_impl.h"
+
+namespace vorton::detail {
+
+/// Evaluates velocity and moves vortons and tracers by dt with the selected integrator. Leaves the
+/// velocity used for the move in sim.vel / sim.tracerVel. Physics stages run between the first
+/// evaluation (EvaluateVelocity at the start of the step) and this call.
+void Advect(Simulation::Impl& sim, float dt);
+
+/// x += u * s over all items (parallel, fixed chunks).
+void Axpy(const Vec3Array& x, const Vec3Array& u, float s, Vec3Array* out);
+
+}  // namespace vorton::detail

@@ -1,0 +1,176 @@
+// SPDX-License-Identifier: MIT
+// Initial distributions. Vortons sit on a cubic lattice of spacing hs with radius r = hs (3/4pi)^(1/3),
+// so that each vorton's volume V = 4/3 pi r^3 equals its lattice cell hs^3 and Sum omega V approximates the
+// vorticity integral.
+#include "vorton/distributions.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "core/rng.h"
+
+namespace vorton {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+const float kRadiusPerSpacing = float(std::cbrt(3.0 / (4.0 * kPi)));
+
+std::string Num(double v) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.9g", v);
+    return b;
+}
+
+Status Bad(const char* field, double v, const char* expect) {
+    return Status::Invalid(std::string(field) + " = " + Num(v) + ": " + expect);
+}
+
+bool FiniteVec(Vec3 v) { return IsFinite(v); }
+
+// Orthonormal frame (e1, e2, axis).
+void Frame(Vec3 axis, Vec3* e1, Vec3* e2) {
+    const Vec3 helper = std::fabs(axis.x) < 0.9f ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+    *e1 = Cross(helper, axis);
+    *e1 = *e1 / Length(*e1);
+    *e2 = Cross(axis, *e1);
+}
+
+}  // namespace
+
+Status MakeRing(const RingDesc& d, float ambientTemperature, std::vector<VortonDesc>* out) {
+    if (!FiniteVec(d.center)) return Status::Invalid("ring.center is not finite");
+    if (!FiniteVec(d.axis) || Length(d.axis) <= 0) return Status::Invalid("ring.axis must be finite and non-zero");
+    if (!(std::isfinite(d.radius) && d.radius > 0)) return Bad("ring.radius", d.radius, "must be finite and > 0");
+    if (!(std::isfinite(d.coreRadius) && d.coreRadius > 0 && d.coreRadius < d.radius))
+        return Bad("ring.core_radius", d.coreRadius, "must be finite, > 0 and < radius");
+    if (!std::isfinite(d.circulation)) return Bad("ring.circulation", d.circulation, "must be finite");
+    if (!(d.count > 0 && d.count <= 50000000)) return Bad("ring.count", d.count, "must be in [1, 5e7]");
+    const Vec3 axis = d.axis / Length(d.axis);
+    Vec3 e1, e2;
+    Frame(axis, &e1, &e2);
+    const bool gauss = d.profile == RingProfile::Gaussian;
+    // Gaussian tubes are cut at 2.5 delta (exp(-6.25) = 0.2 % of the peak), uniform ones at delta.
+    const double cut = gauss ? 2.5 * d.coreRadius : d.coreRadius;
+    const double R = d.radius;
+    const double tube = 2.0 * kPi * R * kPi * cut * cut;
+    const double hs = std::cbrt(tube / d.count);
+    const int nr = int(std::ceil((R + cut) / hs)), nz = int(std::ceil(cut / hs));
+    struct P {
+        double x, y, z, f, rho;
+    };
+    std::vector<P> pts;
+    for (int k = -nz; k < nz; ++k)
+        for (int j = -nr; j < nr; ++j)
+            for (int i = -nr; i < nr; ++i) {
+                const double x = (i + 0.5) * hs, y = (j + 0.5) * hs, z = (k + 0.5) * hs;
+                const double rho = std::sqrt(x * x + y * y);
+                const double dist2 = (rho - R) * (rho - R) + z * z;
+                if (dist2 >= cut * cut || rho <= 0) continue;
+                const double f = gauss ? std::exp(-dist2 / (double(d.coreRadius) * d.coreRadius)) : 1.0;
+                pts.push_back({x, y, z, f, rho});
+            }
+    // Normalise so the discrete circulation Sum omega V / (2 pi rho) equals Gamma exactly.
+    double gammaUnit = 0;
+    for (const P& p : pts) gammaUnit += p.f * hs * hs * hs / (2.0 * kPi * p.rho);
+    const double w0 = gammaUnit > 0 ? d.circulation / gammaUnit : 0.0;
+    const float r = float(hs) * kRadiusPerSpacing;
+    for (const P& p : pts) {
+        VortonDesc v;
+        const Vec3 local{float(p.x), float(p.y), float(p.z)};
+        v.position = d.center + e1 * local.x + e2 * local.y + axis * local.z;
+        const Vec3 tangent = (e2 * float(p.x) - e1 * float(p.y)) / float(p.rho);
+        v.vorticity = tangent * float(w0 * p.f);
+        v.radius = r;
+        v.temperature = ambientTemperature;
+        out->push_back(v);
+    }
+    return {};
+}
+
+Status MakeGaussianBlob(const GaussianBlobDesc& d, float ambientTemperature, std::vector<VortonDesc>* out) {
+    if (!FiniteVec(d.center)) return Status::Invalid("gaussian-blob.center is not finite");
+    if (!FiniteVec(d.vorticity)) return Status::Invalid("gaussian-blob.vorticity is not finite");
+    if (!(std::isfinite(d.radius) && d.radius > 0)) return Bad("gaussian-blob.radius", d.radius, "must be finite and > 0");
+    if (!std::isfinite(d.temperatureExcess)) return Bad("gaussian-blob.temperature", d.temperatureExcess, "must be finite");
+    if (!(d.count > 0 && d.count <= 50000000)) return Bad("gaussian-blob.count", d.count, "must be in [1, 5e7]");
+    const double cut = 3.0 * d.radius;
+    const double hs = std::cbrt(4.0 / 3.0 * kPi * cut * cut * cut / d.count);
+    const int n = int(std::ceil(cut / hs));
+    const float r = float(hs) * kRadiusPerSpacing;
+    for (int k = -n; k < n; ++k)
+        for (int j = -n; j < n; ++j)
+            for (int i = -n; i < n; ++i) {
+                const double x = (i + 0.5) * hs, y = (j + 0.5) * hs, z = (k + 0.5) * hs;
+                const double d2 = x * x + y * y + z * z;
+                if (d2 >= cut * cut) continue;
+                const float f = float(std::exp(-d2 / (double(d.radius) * d.radius)));
+                VortonDesc v;
+                v.position = d.center + Vec3{float(x), float(y), float(z)};
+                v.vorticity = d.vorticity * f;
+                v.radius = r;
+                v.temperature = ambientTemperature + d.temperatureExcess * f;
+                out->push_back(v);
+            }
+    return {};
+}
+
+Status MakeNoiseBox(const NoiseBoxDesc& d, std::vector<VortonDesc>* out) {
+    if (!FiniteVec(d.min) || !FiniteVec(d.max)) return Status::Invalid("noise-box.min/max are not finite");
+    for (int a = 0; a < 3; ++a)
+        if (!(d.max[a] >= d.min[a])) return Bad("noise-box.max", d.max[a], "must be >= min on every axis");
+    if (!(d.count > 0 && d.count <= 50000000)) return Bad("noise-box.count", d.count, "must be in [1, 5e7]");
+    if (!(std::isfinite(d.magnitude) && d.magnitude >= 0)) return Bad("noise-box.magnitude", d.magnitude, "must be finite and >= 0");
+    const Vec3 ext = d.max - d.min;
+    double vol = 1;
+    int active = 0;
+    for (int a = 0; a < 3; ++a)
+        if (ext[a] > 0) {
+            vol *= ext[a];
+            ++active;
+        }
+    const double hs = active ? std::pow(vol / d.count, 1.0 / active) : 1.0;
+    const float r = float(hs) * kRadiusPerSpacing;
+    for (int i = 0; i < d.count; ++i) {
+        using detail::Uniform01;
+        using detail::UniformSigned;
+        VortonDesc v;
+        v.position = {d.min.x + ext.x * Uniform01(d.seed, 0, i, 0), d.min.y + ext.y * Uniform01(d.seed, 0, i, 1),
+                      d.min.z + ext.z * Uniform01(d.seed, 0, i, 2)};
+        v.vorticity = Vec3{UniformSigned(d.seed, 0, i, 3), UniformSigned(d.seed, 0, i, 4), UniformSigned(d.seed, 0, i, 5)} *
+                      d.magnitude;
+        v.radius = r;
+        out->push_back(v);
+    }
+    return {};
+}
+
+Status MakeTracerBox(Vec3 mn, Vec3 mx, int count, std::vector<Vec3>* out) {
+    if (!FiniteVec(mn) || !FiniteVec(mx)) return Status::Invalid("box.min/max are not finite");
+    for (int a = 0; a < 3; ++a)
+        if (!(mx[a] >= mn[a])) return Bad("box.max", mx[a], "must be >= min on every axis");
+    if (!(count >= 0 && count <= 100000000)) return Bad("box.count", count, "must be in [0, 1e8]");
+    if (count == 0) return {};
+    const Vec3 ext = mx - mn;
+    double vol = 1;
+    int active = 0;
+    for (int a = 0; a < 3; ++a)
+        if (ext[a] > 0) {
+            vol *= ext[a];
+            ++active;
+        }
+    int n[3] = {1, 1, 1};
+    if (active) {
+        const double hs = std::pow(vol / count, 1.0 / active);
+        for (int a = 0; a < 3; ++a) n[a] = ext[a] > 0 ? std::max(1, int(std::lround(ext[a] / hs))) : 1;
+    }
+    for (int k = 0; k < n[2]; ++k)
+        for (int j = 0; j < n[1]; ++j)
+            for (int i = 0; i < n[0]; ++i)
+                out->push_back({mn.x + ext.x * (i + 0.5f) / n[0], mn.y + ext.y * (j + 0.5f) / n[1],
+                                mn.z + ext.z * (k + 0.5f) / n[2]});
+    return {};
+}
+
+}  // namespace vorton

@@ -1,0 +1,155 @@
+// SPDX-License-Identifier: MIT
+// Velocity from vorticity (SPEC §2 steps 1-2, §3): grid fit, auto-mollification, method dispatch,
+// sampling at particles. Particles outside the (robustly fitted) grid are evaluated by direct summation.
+#include "velocity/velocity_stage.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/parallel.h"
+#include "core/timer.h"
+#include "velocity/direct.h"
+
+namespace vorton::detail {
+
+namespace {
+
+bool IsGridMethod(VelocityMethod m) {
+    return m == VelocityMethod::DirectGrid || m == VelocityMethod::TreeGrid || m == VelocityMethod::Poisson;
+}
+
+// PIC regrid (the seed's Figure 5): splat alpha = omega V to the nodes and make one temporary source per
+// node, so that sources and samples coincide and self-influence vanishes.
+void BuildPicSources(const Simulation::Impl& sim, const Vec3Array& vpos, VelocityContext& vc) {
+    const UniformGrid& g = vc.grid;
+    Vec3Array alpha;
+    alpha.resize(vpos.size());
+    for (std::size_t i = 0; i < vpos.size(); ++i) {
+        const float r = sim.radius[i];
+        alpha.set(i, sim.vort.get(i) * (4.18879020478639f * r * r * r));
+    }
+    Vec3Array nodeAlpha;
+    nodeAlpha.assign(g.NodeCount(), 0.0f);
+    SplatVec3(g, vpos, alpha, &nodeAlpha);
+    int k = 0;
+    const double measure = g.CellMeasure(&k);
+    const float nodeRadius = k ? float(std::cbrt(3.0 * std::pow(measure, 3.0 / k) / (4.0 * 3.14159265358979))) : 0.0f;
+    const float rho = std::max(vc.coreLength, nodeRadius > 0.0f ? nodeRadius : 1e-6f);
+    vc.picSources.resize(g.NodeCount());
+    for (std::size_t n = 0; n < g.NodeCount(); ++n)
+        vc.picSources.Set(n, vc.nodePositions.get(n), nodeAlpha.get(n) * float(1.0 / (4.0 * 3.14159265358979)), rho);
+}
+
+// Evaluates the field of `src` at targets with the method's evaluator (tree or direct).
+void EvaluateAt(Simulation::Impl& sim, const SourceSet& src, bool useTree, const Vec3Array& targets, Vec3Array* u) {
+    if (useTree)
+        TreeVelocity(*sim.velocity.tree, src, sim.settings.theta, targets, u);
+    else
+        DirectVelocity(src, targets, u);
+}
+
+// Samples the node velocity at particles; those outside the velocity grid are evaluated directly.
+void SampleParticles(Simulation::Impl& sim, const Vec3Array& p, Vec3Array* u) {
+    VelocityContext& vc = sim.velocity;
+    const std::size_t n = p.size();
+    u->resize(n);
+    std::vector<std::uint8_t> outside(n, 0);
+    ParallelChunks(n, kParticleChunk, [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i) {
+            const Vec3 x = p.get(i);
+            if (vc.velocityGrid.Contains(x))
+                u->set(i, Interpolate(vc.velocityGrid, vc.nodeVelocity, x));
+            else
+                outside[i] = 1;
+        }
+    });
+    vc.outsideIndex.clear();
+    for (std::size_t i = 0; i < n; ++i)
+        if (outside[i]) vc.outsideIndex.push_back(std::uint32_t(i));
+    if (vc.outsideIndex.empty()) return;
+    Vec3Array& t = vc.scratchTargets;
+    t.resize(vc.outsideIndex.size());
+    for (std::size_t o = 0; o < vc.outsideIndex.size(); ++o) t.set(o, p.get(vc.outsideIndex[o]));
+    DirectVelocity(vc.sources, t, &vc.scratchVelocity);
+    for (std::size_t o = 0; o < vc.outsideIndex.size(); ++o) u->set(vc.outsideIndex[o], vc.scratchVelocity.get(o));
+}
+
+void AddAmbient(Vec3 w, Vec3Array* u) {
+    if (w == Vec3{0, 0, 0}) return;
+    ParallelChunks(u->size(), 4096, [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i) u->add(i, w);
+    });
+}
+
+}  // namespace
+
+void EvaluateVelocity(Simulation::Impl& sim, const Vec3Array& vpos, const Vec3Array* tpos, Vec3Array* uv,
+                      Vec3Array* ut) {
+    const Settings& s = sim.settings;
+    VelocityContext& vc = sim.velocity;
+    PhaseTimer timer;
+    const bool haveTracers = tpos && tpos->size() > 0;
+
+    // 1. Grid around vortons and tracers, ~one cell per vorton, margin of one (largest) vorton radius.
+    const float margin = sim.radius.empty() ? 0.0f : *std::max_element(sim.radius.begin(), sim.radius.end());
+    vc.grid = FitGrid(vpos, haveTracers ? tpos : nullptr, std::max<std::size_t>(vpos.size(), 1), margin);
+    vc.velocityGrid = vc.grid;
+    vc.grid.NodePositions(&vc.nodePositions);
+
+    // 2. Auto-mollification: core radius L * h with h the cell size (k-th root of the cell measure).
+    int active = 0;
+    const double measure = vc.grid.CellMeasure(&active);
+    const double h = active ? std::pow(measure, 1.0 / active) : 0.0;
+    vc.coreLength = s.mollify > 0.0f ? float(s.mollify * h) : 0.0f;
+    BuildSources(vpos, sim.vort, sim.radius, vc.coreLength, &vc.sources);
+    sim.times.ms[kPhaseGrid] += timer.Lap();
+
+    const VelocityMethod m = s.velocityMethod;
+    const bool tree = m == VelocityMethod::TreeGrid || m == VelocityMethod::TreeVortons;
+    const bool pic = s.regrid == Regrid::Pic && (m == VelocityMethod::DirectGrid || m == VelocityMethod::TreeGrid);
+    const SourceSet* src = &vc.sources;
+    if (pic) {
+        BuildPicSources(sim, vpos, vc);
+        src = &vc.picSources;
+    }
+    if (tree) {
+        if (!vc.tree) vc.tree = CreateTreeCode();
+        BuildTree(*vc.tree, *src, vc.grid, s.leaf);
+        sim.times.ms[kPhaseTree] += timer.Lap();
+    }
+
+    // 3. Node velocity (needed by grid methods, and by every method for tracers and the Jacobian).
+    vc.hasNodeVelocity = false;
+    vc.hasNodeJacobian = false;
+    if (m == VelocityMethod::Poisson) {
+        if (!vc.poisson) vc.poisson = CreatePoissonSolver();
+        vc.poissonReport = PoissonVelocity(*vc.poisson, vpos, sim.vort, sim.radius, vc.sources, vc.grid,
+                                           s.poissonBoundary, s.poissonTolerance, s.poissonMaxCycles,
+                                           &vc.velocityGrid, &vc.nodeVelocity);
+        vc.hasNodeVelocity = true;
+    } else if (IsGridMethod(m) || haveTracers || s.stretching) {
+        EvaluateAt(sim, *src, tree, vc.nodePositions, &vc.nodeVelocity);
+        vc.hasNodeVelocity = true;
+    }
+    if (vc.hasNodeVelocity) AddAmbient(s.ambientVelocity, &vc.nodeVelocity);
+
+    // 4. Velocity at the vortons: evaluated there, or sampled from the grid.
+    if (IsGridMethod(m)) {
+        SampleParticles(sim, vpos, uv);
+        // Outliers were summed directly without ambient flow; add it to them only.
+        for (std::uint32_t i : vc.outsideIndex) uv->add(i, s.ambientVelocity);
+    } else {
+        EvaluateAt(sim, vc.sources, tree, vpos, uv);
+        AddAmbient(s.ambientVelocity, uv);
+    }
+    // 5. Tracers always sample the grid (outside it: direct).
+    if (haveTracers) {
+        SampleParticles(sim, *tpos, ut);
+        for (std::uint32_t i : vc.outsideIndex) ut->add(i, s.ambientVelocity);
+    } else if (ut) {
+        ut->resize(0);
+    }
+    sim.times.ms[kPhaseVelocity] += timer.Lap();
+}
+
+}  // namespace vorton::detail

@@ -1,0 +1,27 @@
+# SPDX-License-Identifier: MIT
+# One executable per test file; the folder name is the ctest label (unit, determinism, regression,
+# validation, hardcase). Add a test by dropping tests/<label>/test_<name>.cpp.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(vorton_testutil STATIC util/test_util.cpp)
+target_include_directories(vorton_testutil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/util ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(vorton_testutil PUBLIC vorton vorton_io GTest::gtest Eigen3::Eigen PRIVATE vorton_options)
+target_compile_options(vorton_testutil PUBLIC -ffp-contract=off)
+target_compile_definitions(vorton_testutil PUBLIC
+    VORTON_DEMO_EXE="$<$<TARGET_EXISTS:vorton-demo>:$<TARGET_FILE:vorton-demo>>")
+
+foreach(label unit determinism regression validation hardcase)
+    file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${label}/test_*.cpp)
+    foreach(src ${tests})
+        get_filename_component(name ${src} NAME_WE)
+        set(target ${label}_${name})
+        add_executable(${target} ${src})
+        target_link_libraries(${target} PRIVATE vorton_testutil GTest::gtest_main vorton_options)
+        if(TARGET vorton-demo)
+            add_dependencies(${target} vorton-demo)
+        endif()
+        gtest_discover_tests(${target} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60
+            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    endforeach()
+endforeach()

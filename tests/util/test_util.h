@@ -1,0 +1,42 @@
+// SPDX-License-Identifier: MIT
+// Shared helpers of the test suite: building standard simulations, comparing states bit for bit,
+// running the CLI.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "vorton/vorton.h"
+
+namespace vorton::test {
+
+/// Settings for a scene-free test: inviscid, no stretching unless asked, the given method.
+Settings BasicSettings(VelocityMethod method, int threads = 1);
+
+/// A Gaussian ring R = 1, delta = 0.2, Gamma = 4 along +z through the origin with ~count vortons.
+std::vector<VortonDesc> StandardRing(int count, float coreRadius = 0.2f, float circulation = 4.0f);
+
+/// Creates a simulation or fails the current test.
+std::unique_ptr<Simulation> MakeSim(const Settings& s, const std::vector<VortonDesc>& vortons,
+                                    const std::vector<Vec3>& tracers = {});
+
+/// True when every float of the state spans (positions, vorticity, radii, tracer positions/velocities)
+/// is bit-identical; on failure *where names the first difference.
+bool SameState(const Simulation& a, const Simulation& b, std::string* where);
+
+/// Result of running the demo executable.
+struct CliResult {
+    int exitCode = -1;
+    std::string out, err;
+};
+/// Runs vorton-demo with the given argument string (shell-quoted by the caller).
+CliResult RunCli(const std::string& args);
+/// Last line of a multi-line string.
+std::string LastLine(const std::string& s);
+
+/// Prints "VALIDATION case=... expected=... measured=... error=... tolerance=..." for docs/validation.md.
+void ReportValidation(const std::string& name, double expected, double measured, double tolerance);
+
+}  // namespace vorton::test
