@@ -262,6 +262,8 @@ Status ParseScene(const std::string& text, const std::string& source, Scene* out
             j = json::parse(text);
         } catch (const json::parse_error& e) {
             return Status::Invalid(source + ": malformed JSON: " + e.what());
+        } catch (const json::out_of_range& e) {
+            return Status::Invalid(source + ": malformed JSON (a number does not fit a double): " + e.what());
         }
         Obj root(j, "$");
         scene.name = root.String("name", scene.name);

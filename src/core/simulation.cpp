@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "core/diagnostics.h"
+#include "core/fp_env.h"
 #include "core/parallel.h"
 #include "core/simulation_impl.h"
 #include "core/timer.h"
@@ -69,6 +70,9 @@ std::unique_ptr<Simulation> Simulation::Create(const Settings& settings, Status*
     } else {
         const int threads = settings.threads > 0 ? settings.threads : tbb::task_arena::automatic;
         impl->ownArena = std::make_unique<tbb::task_arena>(threads);
+        // Initialise under the canonical FP environment: the arena captures it for its workers.
+        detail::ScopedFpEnv fpEnv;
+        impl->ownArena->initialize();
         impl->arena = impl->ownArena.get();
     }
     return std::unique_ptr<Simulation>(new Simulation(std::move(impl)));
@@ -127,6 +131,7 @@ StepStatus Simulation::Step(float dt) {
         return result;
     }
     s.times = PhaseTimes{};
+    detail::ScopedFpEnv fpEnv;  // the calling thread computes under the same environment as the workers
     s.arena->execute([&] {
         auto stage = [&](const char* name) {
             if (result.ok()) result.status = CheckFinite(s, name);

@@ -80,6 +80,20 @@ bool SameState(const Simulation& a, const Simulation& b, std::string* where) {
            a.StateHash() == b.StateHash();
 }
 
+double RingSpeed(const Simulation& sim) {
+    const Vec3Span p = sim.VortonPositions(), w = sim.VortonVorticity(), u = sim.VortonVelocities();
+    const Span<const float> r = sim.VortonRadii();
+    double num = 0, den = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const double rho = std::sqrt(double(p.x[i]) * p.x[i] + double(p.y[i]) * p.y[i]);
+        if (rho <= 0) continue;
+        const double weight = Length(w[i]) * double(r[i]) * r[i] * r[i] / rho;
+        num += weight * u.z[i];
+        den += weight;
+    }
+    return den > 0 ? num / den : 0.0;
+}
+
 CliResult RunCli(const std::string& args) {
     CliResult r;
     const std::string exe = VORTON_DEMO_EXE;

@@ -26,6 +26,14 @@ std::unique_ptr<Simulation> MakeSim(const Settings& s, const std::vector<VortonD
 /// is bit-identical; on failure *where names the first difference.
 bool SameState(const Simulation& a, const Simulation& b, std::string* where);
 
+/// Translation speed of a ring centred on the z axis moving along z: the circulation-weighted mean axial
+/// velocity of its vortons, weights |alpha_p| / rho_p (circulation carried per vorton in a meridional
+/// cross-section; with exact stretching it is conserved along trajectories, so this is the speed of the
+/// vorticity centroid of a steadily translating ring). The |omega|-weighted centroid of a run without
+/// stretching moves slower by Gamma/(8 pi R) for a uniform core (the swirl through the core correlates
+/// with the missing stretching), so tests use this definition.
+double RingSpeed(const Simulation& sim);
+
 /// Result of running the demo executable.
 struct CliResult {
     int exitCode = -1;

@@ -1,0 +1,138 @@
+// SPDX-License-Identifier: MIT
+// Uniform grid (SPEC §2.1): fit rules, trilinear interpolation and central-difference Jacobian exact on
+// linear fields (to float round-off), splatting conserves totals.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "core/parallel.h"
+#include "grid/uniform_grid.h"
+#include "test_util.h"
+
+using namespace vorton;
+using namespace vorton::detail;
+
+namespace {
+
+Vec3Array RandomPoints(int n, float scale, std::uint64_t seed) {
+    Vec3Array p;
+    for (int i = 0; i < n; ++i) {
+        const auto u = [&](int k) { return float(((seed + i * 7919ull + k * 104729ull) * 2654435761ull) % 10007) / 10007.0f; };
+        p.push_back({scale * (u(0) - 0.5f), scale * 0.7f * (u(1) - 0.5f), scale * 0.4f * (u(2) - 0.5f)});
+    }
+    return p;
+}
+
+// u(x) = A x + b with a fixed non-symmetric A.
+const float kA[3][3] = {{0.5f, -1.25f, 2.0f}, {0.75f, 0.25f, -0.5f}, {-1.5f, 1.0f, 0.125f}};
+Vec3 Linear(Vec3 x) {
+    return {kA[0][0] * x.x + kA[0][1] * x.y + kA[0][2] * x.z + 1.0f, kA[1][0] * x.x + kA[1][1] * x.y + kA[1][2] * x.z - 2.0f,
+            kA[2][0] * x.x + kA[2][1] * x.y + kA[2][2] * x.z + 0.5f};
+}
+
+}  // namespace
+
+TEST(Grid, FitHasPowerOfTwoCellsNearTheCount) {
+    const Vec3Array p = RandomPoints(4000, 2.0f, 1);
+    const UniformGrid g = FitGrid(p, nullptr, 4000, 0.05f);
+    std::size_t cells = 1;
+    for (int a = 0; a < 3; ++a) {
+        const int c = g.nodes[a] - 1;
+        EXPECT_EQ(c & (c - 1), 0) << "axis " << a << " has " << c << " cells";
+        cells *= c;
+    }
+    // Reference rule: rounding up to powers of two and halving while >= 8N keeps cells in [N/8, 8N).
+    EXPECT_GE(cells, 4000u / 8);
+    EXPECT_LT(cells, 8u * 4000);
+    for (std::size_t i = 0; i < p.size(); ++i) EXPECT_TRUE(g.Contains(p.get(i)));
+}
+
+TEST(Grid, FlatSceneCollapsesAnAxis) {
+    Vec3Array p = RandomPoints(1000, 2.0f, 2);
+    for (auto& z : p.z) z = 0.25f;
+    const UniformGrid g = FitGrid(p, nullptr, 1000, 0.05f);
+    EXPECT_EQ(g.nodes[2], 1);
+    EXPECT_GT(g.nodes[0], 2);
+    int active = 0;
+    EXPECT_GT(g.CellMeasure(&active), 0.0);
+    EXPECT_EQ(active, 2);
+}
+
+TEST(Grid, StrayParticleDoesNotStretchTheGrid) {
+    Vec3Array p = RandomPoints(2000, 2.0f, 3);
+    const UniformGrid g0 = FitGrid(p, nullptr, 2000, 0.05f);
+    p.push_back({1e6f, 0.0f, 0.0f});
+    const UniformGrid g1 = FitGrid(p, nullptr, 2000, 0.05f);
+    EXPECT_FLOAT_EQ(g1.cell[0], g0.cell[0]);
+    EXPECT_FALSE(g1.Contains({1e6f, 0.0f, 0.0f}));
+}
+
+TEST(Grid, InterpolationAndJacobianExactOnLinearFields) {
+    const Vec3Array p = RandomPoints(3000, 3.0f, 4);
+    const UniformGrid g = FitGrid(p, nullptr, 3000, 0.1f);
+    Vec3Array nodes, field;
+    g.NodePositions(&nodes);
+    field.resize(nodes.size());
+    for (std::size_t i = 0; i < nodes.size(); ++i) field.set(i, Linear(nodes.get(i)));
+    std::vector<float> jac[9];
+    tbb::task_arena arena(2);
+    arena.execute([&] { NodeJacobian(g, field, jac); });
+    for (std::size_t i = 0; i < p.size(); i += 7) {
+        const Vec3 x = p.get(i), u = Interpolate(g, field, x), e = Linear(x);
+        // Trilinear interpolation reproduces linear functions; float round-off of |u| ~ 5 gives ~1e-6.
+        EXPECT_LT(Length(u - e), 1e-5f) << i;
+        float j[9];
+        InterpolateJacobian(g, jac, x, j);
+        for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b) EXPECT_NEAR(j[a * 3 + b], kA[a][b], 2e-5f) << a << b;
+    }
+}
+
+TEST(Grid, SplattingConservesTotals) {
+    const Vec3Array p = RandomPoints(5000, 2.0f, 5);
+    const UniformGrid g = FitGrid(p, nullptr, 5000, 0.05f);
+    Vec3Array values, field;
+    std::vector<float> scalar(p.size()), sfield;
+    double total[3] = {0, 0, 0}, stotal = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        values.push_back({1.0f + 0.001f * i, -0.5f, 0.25f * std::sin(float(i))});
+        scalar[i] = 0.5f + 0.0001f * i;
+        for (int a = 0; a < 3; ++a) total[a] += values.get(i)[a];
+        stotal += scalar[i];
+    }
+    field.assign(g.NodeCount(), 0.0f);
+    tbb::task_arena arena(4);
+    arena.execute([&] { SplatVec3(g, p, values, &field); });
+    SplatScalar(g, p, scalar, &sfield);
+    double sum[3] = {0, 0, 0}, ssum = 0;
+    for (std::size_t n = 0; n < g.NodeCount(); ++n) {
+        sum[0] += field.x[n];
+        sum[1] += field.y[n];
+        sum[2] += field.z[n];
+        ssum += sfield[n];
+    }
+    // Weights sum to one per point; float accumulation of ~5000 terms bounds the error at ~1e-5 relative.
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(sum[a], total[a], 1e-5 * (std::fabs(total[a]) + p.size()));
+    EXPECT_NEAR(ssum, stotal, 1e-5 * stotal);
+}
+
+TEST(Grid, ParallelSplatIsDeterministic) {
+    const Vec3Array p = RandomPoints(20000, 2.0f, 6);
+    const UniformGrid g = FitGrid(p, nullptr, 20000, 0.05f);
+    Vec3Array values;
+    for (std::size_t i = 0; i < p.size(); ++i) values.push_back({std::cos(float(i)), 1.0f, std::sin(float(i))});
+    Vec3Array ref;
+    for (int threads : {1, 2, 3, 8}) {
+        Vec3Array f;
+        f.assign(g.NodeCount(), 0.0f);
+        tbb::task_arena arena(threads);
+        arena.execute([&] { SplatVec3(g, p, values, &f); });
+        if (threads == 1) {
+            ref = f;
+            continue;
+        }
+        EXPECT_EQ(0, std::memcmp(f.x.data(), ref.x.data(), f.x.size() * 4)) << threads;
+        EXPECT_EQ(0, std::memcmp(f.z.data(), ref.z.data(), f.z.size() * 4)) << threads;
+    }
+}
