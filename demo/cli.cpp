@@ -99,8 +99,13 @@ const char* UsageText() {
            "  --gravity X,Y,Z  --buoyancy GAIN\n"
            "  --stats FILE.jsonl  --hash  --no-render  --quiet\n"
            "  --frames DIR  --every K  --size WxH  --pathlines N  --camera orbit|fixed\n"
+           "      frames go to DIR/frame_00000.png (initial state, then every K-th step; default\n"
+           "      DIR frames, K 1, or steps/150 rounded up for long runs; size 640x480; N 256 vortons\n"
+           "      and 256 tracers, 40 vortons per panel with --compare; 0 = no path lines)\n"
            "  --compare LIST   e.g. direct-vortons,tree-grid:mollify=off,tree-grid:mollify=2\n"
-           "Exit codes: 0 ok, 2 invalid input, 3 the simulation became non-finite.\n";
+           "      one run per setting (method[:key=value...], keys: velocity mollify theta leaf\n"
+           "      poisson-bc regrid integrator viscosity threads); writes DIR/compare.png\n"
+           "Exit codes: 0 ok, 2 invalid input (or frames not writable), 3 the simulation became non-finite.\n";
 }
 
 Status ParseOptions(int argc, char** argv, Options* o) {
@@ -239,6 +244,10 @@ Status ApplyOverride(const std::string& key, const std::string& value, io::Scene
         if (st.ok()) s.viscosity = f;
     } else if (key == "velocity") {
         st = ParseEnum(flag, value, &s.velocityMethod);
+    } else if (key == "threads") {
+        long n = 0;
+        st = ParseIntIn(flag, value, 0, 256, &n);
+        if (st.ok()) s.threads = int(n);
     } else {
         st = Status::Invalid(key + "=" + value + ": unknown setting");
     }

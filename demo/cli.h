@@ -34,9 +34,9 @@ struct Options {
     bool quiet = false;
     // Rendering (demo/render).
     std::string framesDir = "frames";
-    int every = 1;
+    int every = 0;  ///< 0 = automatic: 1, or enough to keep a long run near 150 frames (AutoEvery).
     int width = 640, height = 480;
-    int pathlines = 256;
+    int pathlines = -1;  ///< Tracked particles with a path line; -1 = automatic (256, or 40 in --compare).
     int pathLength = 32;
     std::string camera = "orbit";
     std::string compare;  ///< Comma-separated list of method[:key=value...] settings.

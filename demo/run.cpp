@@ -7,12 +7,35 @@
 #include <fstream>
 #include <unistd.h>
 
+#include "compare.h"
+#include "frames.h"
 #include "progress.h"
 #include "stats.h"
 
 namespace vorton::demo {
 
 const char* DefaultScene() { return "ring"; }
+
+int AutoEvery(int steps) {
+    // About 150 frames at most: a few seconds of video, and the default run stays quick.
+    constexpr int kTargetFrames = 150;
+    return steps > kTargetFrames ? (steps + kTargetFrames - 1) / kTargetFrames : 1;
+}
+
+std::string MethodCaption(const Settings& s) {
+    std::string c = ToString(s.velocityMethod);
+    if (s.velocityMethod != VelocityMethod::DirectVortons && s.velocityMethod != VelocityMethod::TreeVortons) {
+        char b[32];
+        if (s.mollify > 0)
+            std::snprintf(b, sizeof b, " mollify %g", double(s.mollify));
+        else
+            std::snprintf(b, sizeof b, " mollify off");
+        c += b;
+    }
+    return c;
+}
+
+std::string DirLabel(const std::string& dir) { return !dir.empty() && dir.back() == '/' ? dir : dir + "/"; }
 
 Status PrepareScene(const Options& o, io::Scene* scene) {
     Status st = io::LoadScene(o.scene.empty() ? DefaultScene() : o.scene, scene);
@@ -21,6 +44,7 @@ Status PrepareScene(const Options& o, io::Scene* scene) {
 }
 
 int Run(const Options& o) {
+    if (!o.compare.empty()) return RunCompare(o);
     io::Scene scene;
     Status st = PrepareScene(o, &scene);
     if (!st.ok()) {
@@ -40,6 +64,33 @@ int Run(const Options& o) {
             return 2;
         }
     }
+    // Rendering is set up completely (directory probed, GL context created) before the first step, so
+    // bad output settings fail fast and leave nothing behind.
+    FrameDir frames;
+    std::unique_ptr<FrameRecorder> recorder;
+    if (!o.noRender) {
+        st = frames.Prepare(o.framesDir);
+        if (!st.ok()) {
+            std::fprintf(stderr, "vorton-demo: %s\n", st.message.c_str());
+            return 2;
+        }
+        FrameRecorder::Config cfg;
+        cfg.width = o.width;
+        cfg.height = o.height;
+        cfg.every = o.every > 0 ? o.every : AutoEvery(scene.steps);
+        cfg.pathlines = o.pathlines >= 0 ? o.pathlines : 256;
+        cfg.pathLength = o.pathLength;
+        cfg.orbit = o.camera != "fixed";
+        cfg.totalSteps = scene.steps;
+        cfg.caption = scene.name + "  " + MethodCaption(sim->GetSettings());
+        recorder = FrameRecorder::Create(cfg, &st);
+        if (recorder) st = recorder->Begin(*sim, frames);
+        if (!st.ok()) {
+            frames.DiscardIfEmpty();
+            std::fprintf(stderr, "vorton-demo: %s\n", st.message.c_str());
+            return 2;
+        }
+    }
     Progress progress(scene.steps, o.quiet);
     for (int k = 0; k < scene.steps; ++k) {
         const auto t0 = std::chrono::steady_clock::now();
@@ -56,9 +107,20 @@ int Run(const Options& o) {
             return 2;
         }
         if (stats.is_open()) stats << StatsLine(*sim, ss, ms) << "\n";
+        if (recorder) {
+            st = recorder->AfterStep(*sim, k + 1, frames);
+            if (!st.ok()) {
+                progress.Finish();
+                std::fprintf(stderr, "vorton-demo: %s\n", st.message.c_str());
+                return 2;
+            }
+        }
         progress.Update(k + 1);
     }
     progress.Finish();
+    if (recorder && !o.quiet)
+        std::printf("vorton-demo: wrote %d frames (%dx%d) to %s\n", frames.Written(), o.width, o.height,
+                    DirLabel(frames.Path()).c_str());
     if (o.hash) std::printf("state-hash: %016" PRIx64 "\n", sim->StateHash());
     return 0;
 }

@@ -2,6 +2,8 @@
 // The demo's run loop: load the scene, apply flags, step, write stats/frames, print the hash.
 #pragma once
 
+#include <string>
+
 #include "cli.h"
 
 namespace vorton::demo {
@@ -14,5 +16,14 @@ Status PrepareScene(const Options& options, io::Scene* scene);
 
 /// The default scene of `vorton-demo` with no arguments.
 const char* DefaultScene();
+
+/// --every when not given: 1, or the smallest K that keeps a long run at <= 150 frames (+ frame 0).
+int AutoEvery(int steps);
+
+/// "tree-grid mollify 2", "direct-vortons": the velocity method and its mollification.
+std::string MethodCaption(const Settings& settings);
+
+/// "frames/" for "frames" or "frames/": how the demo names a directory in its messages.
+std::string DirLabel(const std::string& dir);
 
 }  // namespace vorton::demo

@@ -1,0 +1,116 @@
+// SPDX-License-Identifier: MIT
+// Glue between a running Simulation and the offscreen renderer (demo/render): what a frame shows
+// (FrameInput from the simulation's spans), where the camera looks (bounds that start at the scene's
+// initial extent and grow smoothly when particles leave it), and where frames go (an output directory
+// checked before anything is simulated; PNGs written atomically as DIR/frame_00000.png).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "render/renderer.h"
+#include "vorton/vorton.h"
+
+namespace vorton::demo {
+
+/// Axis-aligned box in metres.
+struct Box {
+    float min[3] = {-1.0f, -1.0f, -1.0f};
+    float max[3] = {1.0f, 1.0f, 1.0f};
+};
+
+/// Robust extent of the particles: per axis the 0.2 % and 99.8 % quantiles over vortons and tracers
+/// (so a few particles flung far away do not zoom the camera out), padded by 5 % of the largest
+/// extent, with every side at least 10 % of the largest extent (flat scenes stay visible).
+/// `includeTracers` = false uses the vortons only. Deterministic: quantiles are order statistics.
+Box ParticleBounds(const Simulation& sim, bool includeTracers);
+/// The same rule for arbitrary points given per axis (the vectors are reordered).
+Box RobustBounds(std::vector<float> (&coords)[3]);
+
+/// The box the camera frames. Starts at the scene's initial bounds; each Update() grows a target box
+/// to cover the particles' current robust bounds (it never shrinks, so the view does not jitter), and
+/// the framed box eases towards the target by a fixed fraction per step. A pure function of the
+/// sequence of states, hence deterministic for any thread count.
+class ViewBounds {
+public:
+    void Reset(const Box& initial);
+    void Update(const Box& particles);
+    const Box& Current() const { return mCurrent; }
+
+private:
+    Box mTarget, mCurrent;
+};
+
+/// Borrows the simulation's spans for one frame (valid until the next Step). Tracer scalars and
+/// bodies are filled in when the simulation provides them.
+render::FrameInput MakeFrameInput(const Simulation& sim, const Box& bounds);
+
+/// Positions (SoA, appended to x/y/z) of the vortons worth drawing as points: |omega| at least
+/// kStrongVorticity of the 99.5 % quantile of |omega|. Scenes are seeded on lattices whose outer
+/// vortons carry almost nothing (a Gaussian ring is cut at 2.5 core radii), and drawing those as
+/// points hides the vortex core; they still show through path lines and tracers.
+void StrongVortons(const Simulation& sim, std::vector<float>* x, std::vector<float>* y, std::vector<float>* z);
+constexpr float kStrongVorticity = 0.3f;
+
+/// The frames directory: created with its parents and probed (a file is created and removed) before
+/// anything is simulated, so an unwritable path fails early and leaves nothing behind.
+class FrameDir {
+public:
+    /// Creates `dir` (and missing parents). On failure returns InvalidArgument naming the flag and
+    /// the path, and removes the directories it created.
+    Status Prepare(const std::string& dir);
+    /// Removes the directories Prepare created if nothing was written into them (setup failed later).
+    void DiscardIfEmpty();
+    const std::string& Path() const { return mDir; }
+    /// DIR/name.
+    std::string File(const std::string& name) const;
+    /// Writes `image` as DIR/name via a temporary file and a rename, so a crash or a full disk never
+    /// leaves a truncated PNG under the final name.
+    Status WriteImage(const render::Image& image, const std::string& name);
+    int Written() const { return mWritten; }
+
+private:
+    std::string mDir;
+    std::vector<std::string> mCreated;  // Directories Prepare made, outermost first.
+    int mWritten = 0;
+};
+
+/// "frame_00012.png".
+std::string FrameName(int index);
+
+/// Owns the GL context, the renderer and the camera state of the run loop. Created before the first
+/// step (so a missing OSMesa fails before simulating); fed once per step.
+class FrameRecorder {
+public:
+    struct Config {
+        int width = 640, height = 480;
+        int every = 1;          ///< Render the initial state and every every-th step.
+        int pathlines = 256;    ///< Tracked vortons and tracked tracers (0 = no path lines).
+        int pathLength = 32;    ///< Steps of history per path line.
+        bool orbit = true;      ///< Camera orbits (0.5 degree per frame) or stays fixed.
+        int totalSteps = 0;     ///< For the overlay ("step 12/300").
+        std::string caption;    ///< Left part of the overlay, e.g. "ring  tree-grid".
+    };
+    /// Nullptr + *status on failure (no OSMesa context).
+    static std::unique_ptr<FrameRecorder> Create(const Config& config, Status* status);
+
+    /// Records the initial state: initial bounds, history, frame 0.
+    Status Begin(const Simulation& sim, FrameDir& dir);
+    /// After each step: history every step, a frame every `every` steps.
+    Status AfterStep(const Simulation& sim, int stepsDone, FrameDir& dir);
+
+private:
+    FrameRecorder() = default;
+    Status RenderAndWrite(const Simulation& sim, int stepsDone, FrameDir& dir);
+
+    Config mConfig;
+    std::unique_ptr<render::GLContext> mContext;
+    std::unique_ptr<render::SceneRenderer> mRenderer;
+    render::RenderOptions mOptions;
+    ViewBounds mView;
+    std::vector<float> mStrong[3];
+    int mFrame = 0;
+};
+
+}  // namespace vorton::demo
