@@ -11,10 +11,14 @@ endif()
 option(VORTON_BUILD_TESTS "Build the tests" ${VORTON_TOP_LEVEL})
 option(VORTON_BUILD_BENCH "Build the benchmark" ${VORTON_TOP_LEVEL})
 option(VORTON_BUILD_DEMO "Build the demo (needs OSMesa and libpng)" ${VORTON_TOP_LEVEL})
+option(VORTON_BUILD_EXAMPLES "Build examples/ (hello_world)" ${VORTON_TOP_LEVEL})
+option(VORTON_BUILD_C_API "Build the C API, shared library vorton_c (needs nlohmann-json for scene files)" ${VORTON_TOP_LEVEL})
+option(VORTON_INSTALL "Generate the install rules and the CMake package (find_package(vorton))" ${VORTON_TOP_LEVEL})
 option(VORTON_WERROR "Treat warnings as errors (CI)" OFF)
 option(VORTON_SANITIZE "Build with ASan + UBSan" OFF)
+option(VORTON_FUZZ "Build the libFuzzer targets (clang)" OFF)
 
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+if(VORTON_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
     set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
@@ -33,6 +37,7 @@ endif()
 
 # The library: TBB and Eigen only.
 file(GLOB_RECURSE VORTON_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+list(FILTER VORTON_SOURCES EXCLUDE REGEX "/src/capi/")  # the C API is its own target (vorton_c, below)
 add_library(vorton STATIC ${VORTON_SOURCES})
 add_library(vorton::vorton ALIAS vorton)
 target_compile_features(vorton PUBLIC cxx_std_17)
@@ -46,7 +51,7 @@ target_compile_definitions(vorton PRIVATE EIGEN_MPL2_ONLY)
 set_target_properties(vorton PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Scene files (JSON) and the shared scene library used by demo, tests and bench.
-if(VORTON_BUILD_TESTS OR VORTON_BUILD_BENCH OR VORTON_BUILD_DEMO)
+if(VORTON_BUILD_TESTS OR VORTON_BUILD_BENCH OR VORTON_BUILD_DEMO OR VORTON_BUILD_C_API)
     find_package(nlohmann_json 3.9 REQUIRED)
     add_library(vorton_io STATIC io/scene.cpp)
     add_library(vorton::io ALIAS vorton_io)
@@ -54,10 +59,54 @@ if(VORTON_BUILD_TESTS OR VORTON_BUILD_BENCH OR VORTON_BUILD_DEMO)
     target_link_libraries(vorton_io PUBLIC vorton PRIVATE nlohmann_json::nlohmann_json vorton_options)
     target_compile_options(vorton_io PRIVATE -ffp-contract=off)
     target_compile_definitions(vorton_io PUBLIC VORTON_SCENE_DIR="${PROJECT_SOURCE_DIR}/scenes")
+    set_target_properties(vorton_io PROPERTIES POSITION_INDEPENDENT_CODE ON)  # linked into vorton_c.so
+endif()
+
+# The C API (include/vorton/vorton_c.h): a shared library for engines that bind from C (Unity P/Invoke,
+# Godot GDExtension). It exports only the vorton_* C functions; the static vorton and vorton_io inside it
+# stay hidden (--exclude-libs), so it can sit next to another copy of TBB-using C++ code.
+if(VORTON_BUILD_C_API)
+    add_library(vorton_c SHARED src/capi/vorton_c.cpp)
+    add_library(vorton::vorton_c ALIAS vorton_c)
+    target_include_directories(vorton_c PUBLIC
+        $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+    target_link_libraries(vorton_c PRIVATE vorton vorton_io $<BUILD_INTERFACE:vorton_options>)
+    target_compile_definitions(vorton_c PRIVATE VORTON_C_BUILD VORTON_VERSION_STRING="${PROJECT_VERSION}")
+    target_link_options(vorton_c PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+    set_target_properties(vorton_c PROPERTIES C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden
+        VISIBILITY_INLINES_HIDDEN ON VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+endif()
+
+# Install rules and the CMake package: find_package(vorton) gives vorton::vorton (and vorton::vorton_c).
+if(VORTON_INSTALL)
+    include(GNUInstallDirs)
+    include(CMakePackageConfigHelpers)
+    set(VORTON_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/vorton)
+    set(VORTON_INSTALL_TARGETS vorton)
+    if(TARGET vorton_c)
+        list(APPEND VORTON_INSTALL_TARGETS vorton_c)
+    endif()
+    install(TARGETS ${VORTON_INSTALL_TARGETS} EXPORT vortonTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+    install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/vorton DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.h")
+    install(EXPORT vortonTargets NAMESPACE vorton:: DESTINATION ${VORTON_CMAKE_DIR})
+    configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/vortonConfig.cmake.in
+        ${PROJECT_BINARY_DIR}/vortonConfig.cmake INSTALL_DESTINATION ${VORTON_CMAKE_DIR})
+    write_basic_package_version_file(${PROJECT_BINARY_DIR}/vortonConfigVersion.cmake
+        VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+    install(FILES ${PROJECT_BINARY_DIR}/vortonConfig.cmake ${PROJECT_BINARY_DIR}/vortonConfigVersion.cmake
+        DESTINATION ${VORTON_CMAKE_DIR})
 endif()
 
 if(VORTON_BUILD_DEMO)
     add_subdirectory(demo)
+endif()
+if(VORTON_FUZZ)
+    add_subdirectory(fuzz)
 endif()
 if(VORTON_BUILD_BENCH)
     add_subdirectory(bench)
@@ -65,4 +114,7 @@ endif()
 if(VORTON_BUILD_TESTS)
     enable_testing()
     add_subdirectory(tests)
+endif()
+if(VORTON_BUILD_EXAMPLES)
+    add_subdirectory(examples)
 endif()

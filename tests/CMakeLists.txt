@@ -25,3 +25,11 @@ foreach(label unit determinism regression validation hardcase)
             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
     endforeach()
 endforeach()
+
+# test_demo_render decodes the demo's PNGs and renders a blank reference frame.
+if(TARGET vorton_render AND TARGET unit_test_demo_render)
+    target_link_libraries(unit_test_demo_render PRIVATE vorton_render)
+endif()
+
+# The C API test (pure C11, label unit): tests/c_api/.
+add_subdirectory(c_api)
