@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "bench_common.h"
+#include "core/simulation_impl.h"
 #include "vorton/vorton.h"
 
 namespace vorton::bench {
@@ -60,9 +61,11 @@ int RunDirect(bool quick) {
                 }
                 msStep /= reps;
                 msVel /= reps;
-                // Interactions per step: vortons x vortons at the vortons, vortons x nodes at the grid nodes.
-                const double nodes = double(v.size()) * (m == VelocityMethod::DirectGrid ? 2.0 : 1.0);
-                const double inter = double(v.size()) * nodes;
+                // Interactions per step: sources x (vortons evaluated directly + grid nodes evaluated).
+                const auto& vc = sim->GetImpl().velocity;
+                const double targets = (m == VelocityMethod::DirectVortons ? double(v.size()) : 0.0) +
+                                       (vc.hasNodeVelocity ? double(vc.grid.NodeCount()) : 0.0);
+                const double inter = double(v.size()) * targets;
                 std::printf("%s,%zu,%d,%.3f,%.3f,%.4g\n", ToString(m), v.size(), threads, msVel, msStep,
                             inter / (msVel * 1e-3));
             }

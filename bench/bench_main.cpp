@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // vorton-bench: prints the build configuration, then CSV. Subcommands:
-//   (none)        direct methods at N = 1k, 4k, 16k and 1, 2 threads (the foundation benchmark)
+//   direct (default)            direct methods at N = 1k, 4k, 16k and 1, 2 threads
+//   speed-error [--quick] [--csv FILE]   every method/setting: cost against velocity error and jerk
+//   jerk [--quick] [--csv FILE]          jerk over time per method and per L (seed Figures 9, 10)
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -22,6 +24,8 @@ int main(int argc, char** argv) {
     }
     PrintConfiguration();
     if (cmd == "direct") return RunDirect(quick);
-    std::fprintf(stderr, "vorton-bench: %s: unknown subcommand (direct)\n", cmd.c_str());
+    if (cmd == "speed-error") return RunSpeedError(quick, csv);
+    if (cmd == "jerk") return RunJerkSeries(quick, csv);
+    std::fprintf(stderr, "vorton-bench: %s: unknown subcommand (direct, speed-error, jerk)\n", cmd.c_str());
     return 2;
 }

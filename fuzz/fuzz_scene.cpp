@@ -1,0 +1,30 @@
+// SPDX-License-Identifier: MIT
+// Fuzz target: the scene-file parser. Any input must give either a valid scene or an InvalidArgument
+// status naming a path, never a crash, a hang or UB; valid small scenes are also stepped.
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+#include "scene.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    using namespace vorton;
+    const std::string text(reinterpret_cast<const char*>(data), size);
+    io::Scene scene;
+    const Status st = io::ParseScene(text, "fuzz.json", &scene);
+    if (!st.ok()) {
+        if (st.code != StatusCode::InvalidArgument || st.message.empty()) __builtin_trap();
+        return 0;
+    }
+    // Keep the run cheap: cap the particle counts, a few steps, one thread.
+    scene.settings.threads = 1;
+    Status cs;
+    auto sim = io::CreateSimulation(scene, 200, 200, &cs);
+    if (!sim) return 0;
+    for (int k = 0; k < 3; ++k) {
+        const StepStatus ss = sim->Step(scene.dt);
+        if (!ss.ok()) break;  // reported, not crashed
+    }
+    (void)sim->StateHash();
+    return 0;
+}
