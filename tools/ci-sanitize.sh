@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# ASan + UBSan build (-fno-sanitize-recover=all) running the whole test suite.
+# TSan is not run: Debian's oneTBB is a prebuilt, uninstrumented library, so TSan reports false races
+# inside TBB's scheduler (its synchronisation is invisible to TSan). Race freedom is instead shown by the
+# determinism suite (bit-identical state for 1-16 threads, every step) and by construction (docs/determinism.md).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVORTON_SANITIZE=ON -DVORTON_BUILD_BENCH=OFF
+cmake --build build-asan -j2
+# Leak checking is off: Mesa's llvmpipe (OSMesa, demo tests) keeps allocations alive until exit by design.
+ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir build-asan --output-on-failure -j2 ${VORTON_SANITIZE_CTEST_ARGS:-}
