@@ -1,0 +1,111 @@
+// SPDX-License-Identifier: MIT
+// Jerk regressions (SPEC §8, seed article part 12, Figures 9 and 10): on the ring scene, the mean |jerk| of
+// the vortons over a fixed window of steps, per velocity method.
+//   * tree-grid and direct-grid without mollification are jerky: >= 3x direct-vortons (the seed: 5-30x);
+//   * tree-grid with auto-mollification L = 2 tracks direct-vortons: within [0.5, 2]x (the seed's Fig. 10);
+//   * a larger length scale is smoother still: jerk(L = 5) < jerk(L = 2).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <map>
+#include <string>
+
+#include "scene.h"
+#include "test_util.h"
+
+using namespace vorton;
+
+namespace {
+
+constexpr int kFirstStep = 10, kLastStep = 60;  // window (inclusive); jerk is valid from step 4
+
+struct Config {
+    VelocityMethod method;
+    float mollify;
+    LeafMode leaf = LeafMode::Super;
+};
+
+// Mean over steps kFirstStep..kLastStep of the per-step ensemble mean |jerk| on the ring scene
+// (scenes/ring.json: R = 1, delta = 0.2, Gamma = 4, 4000 vortons, dt = 1/30), without tracers.
+double WindowJerk(const Config& c) {
+    io::Scene scene;
+    const Status st = io::LoadScene("ring", &scene);
+    EXPECT_TRUE(st.ok()) << st.message;
+    scene.settings.velocityMethod = c.method;
+    scene.settings.mollify = c.mollify;
+    scene.settings.leaf = c.leaf;
+    scene.settings.threads = 2;
+    scene.tracers.clear();
+    Status cs;
+    auto sim = io::CreateSimulation(scene, 4000, 0, &cs);
+    EXPECT_TRUE(sim) << cs.message;
+    if (!sim) return 0.0;
+    double sum = 0;
+    int count = 0;
+    for (int k = 1; k <= kLastStep; ++k) {
+        const StepStatus r = sim->Step(scene.dt);
+        EXPECT_TRUE(r.ok()) << r.status.message;
+        if (!r.ok()) return 0.0;
+        if (k < kFirstStep) continue;
+        const Diagnostics d = sim->ComputeDiagnostics();
+        EXPECT_TRUE(d.jerkValid) << "step " << k;
+        sum += d.jerkMean;
+        ++count;
+    }
+    const double j = sum / count;
+    std::printf("JERK method=%s mollify=%g leaf=%s vortons=%zu steps=%d..%d jerk_mean=%.6g\n", ToString(c.method),
+                c.mollify, ToString(c.leaf), sim->VortonCount(), kFirstStep, kLastStep, j);
+    return j;
+}
+
+class Jerk : public ::testing::Test {
+protected:
+    static double Get(const Config& c) {
+        const std::string key = std::string(ToString(c.method)) + "/" + std::to_string(c.mollify) + "/" + ToString(c.leaf);
+        static std::map<std::string, double> cache;
+        auto it = cache.find(key);
+        if (it != cache.end()) return it->second;
+        return cache[key] = WindowJerk(c);
+    }
+    static double Baseline() { return Get({VelocityMethod::DirectVortons, 0.0f}); }
+};
+
+}  // namespace
+
+TEST_F(Jerk, TreeGridWithoutMollificationIsJerky) {
+    const double base = Baseline(), j = Get({VelocityMethod::TreeGrid, 0.0f});
+    std::printf("jerk ratio tree-grid (mollify off) / direct-vortons = %.3g\n", j / base);
+    EXPECT_GE(j, 3.0 * base);
+}
+
+TEST_F(Jerk, DirectGridWithoutMollificationIsJerky) {
+    const double base = Baseline(), j = Get({VelocityMethod::DirectGrid, 0.0f});
+    std::printf("jerk ratio direct-grid (mollify off) / direct-vortons = %.3g\n", j / base);
+    EXPECT_GE(j, 3.0 * base);
+}
+
+TEST_F(Jerk, TreeGridWithAutoMollifyTwoTracksDirectVortons) {
+    const double base = Baseline(), j = Get({VelocityMethod::TreeGrid, 2.0f});
+    std::printf("jerk ratio tree-grid (L = 2) / direct-vortons = %.3g\n", j / base);
+    EXPECT_GE(j, 0.5 * base);
+    EXPECT_LE(j, 2.0 * base);
+}
+
+TEST_F(Jerk, LargerMollificationIsSmoother) {
+    const double j2 = Get({VelocityMethod::TreeGrid, 2.0f}), j5 = Get({VelocityMethod::TreeGrid, 5.0f});
+    std::printf("jerk tree-grid L = 5 / L = 2 = %.3g\n", j5 / j2);
+    EXPECT_LT(j5, j2);
+}
+
+TEST_F(Jerk, TreeVortonsSuperLeavesAreJerkierThanOriginalLeaves) {
+    // The seed: supervortons in the leaf layer act on nearby vortons like self-influence, so tree-vortons
+    // stays jerky; original vortons in the leaves make it smooth. Measured: super / original = 2.3,
+    // original / direct-vortons = 1.07 (4000 vortons, no mollification); bounds 1.5x and [0.5, 2]x.
+    const double sup = Get({VelocityMethod::TreeVortons, 0.0f, LeafMode::Super});
+    const double orig = Get({VelocityMethod::TreeVortons, 0.0f, LeafMode::Original});
+    std::printf("jerk ratio tree-vortons super / original = %.3g, original / direct-vortons = %.3g\n", sup / orig,
+                orig / Baseline());
+    EXPECT_GE(sup, 1.5 * orig);
+    EXPECT_GE(orig, 0.5 * Baseline());
+    EXPECT_LE(orig, 2.0 * Baseline());
+}
