@@ -34,5 +34,15 @@ PoissonReport PoissonVelocity(PoissonSolver& solver, const Vec3Array& pos, const
                               const std::vector<float>& radius, const SourceSet& src, const UniformGrid& grid,
                               PoissonBoundary bc, float tolerance, int maxCycles, UniformGrid* velocityGrid,
                               Vec3Array* velocity);
+/// The same with an explicit opening angle for the free-space boundary sum (0 = exact direct sum; the
+/// overload above uses 0.4). For tests and benchmarks.
+PoissonReport PoissonVelocity(PoissonSolver& solver, const Vec3Array& pos, const Vec3Array& vort,
+                              const std::vector<float>& radius, const SourceSet& src, const UniformGrid& grid,
+                              PoissonBoundary bc, float tolerance, int maxCycles, double boundaryTheta,
+                              UniformGrid* velocityGrid, Vec3Array* velocity);
+
+/// The grid grown by half its extent on each side of every non-collapsed axis, same node counts (so cells
+/// twice as long): the domain of the `expanded` boundary mode.
+UniformGrid ExpandedGrid(const UniformGrid& grid);
 
 }  // namespace vorton::detail
