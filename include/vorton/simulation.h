@@ -39,6 +39,12 @@ struct Diagnostics {
     double jerkMean = 0;                   ///< Ensemble mean |jerk| over vortons (m/s^3); valid if jerkValid.
     double jerkRms = 0;                    ///< RMS |jerk| over vortons.
     bool jerkValid = false;                ///< False until four positions exist.
+    // Heat and combustion channels (valid when hasHeat / hasFuel, i.e. Settings::heat / ::combustion).
+    bool hasHeat = false;                  ///< The temperature channel exists.
+    double totalHeat = 0;                  ///< rho0 c_p Sum (T - T0) V (J): heat above ambient; PSE conserves it.
+    double maxTemperature = 0;             ///< max T over vortons (K).
+    bool hasFuel = false;                  ///< The fuel/flame channels exist.
+    double fuelMass = 0;                   ///< rho0 Sum Y_f V (kg, Boussinesq parcel mass rho0 V).
 };
 
 /// Per-phase timings of the last step (milliseconds of wall time; for profiling only).

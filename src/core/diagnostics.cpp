@@ -104,6 +104,36 @@ Diagnostics ComputeDiagnostics(const Simulation::Impl& sim) {
     d.jerkMean = sim.jerk.jerkMean;
     d.jerkRms = sim.jerk.jerkRms;
     d.jerkValid = sim.jerk.jerkValid;
+    // Heat content above ambient, peak temperature and fuel mass (only when the channels exist).
+    d.hasHeat = sim.temperature.size() == n && sim.settings.heat;
+    d.hasFuel = sim.fuel.size() == n && sim.settings.combustion;
+    if (d.hasHeat && n > 0) {
+        struct H {
+            double heat = 0, tmax = 0, fuel = 0;
+        };
+        const double t0 = sim.settings.ambientTemperature;
+        const H h = sim.arena->execute([&] {
+            return ReduceHalving<H>(
+                0, n, 2048,
+                [&](std::size_t b, std::size_t e) {
+                    H r;
+                    r.tmax = sim.temperature[b];
+                    for (std::size_t i = b; i < e; ++i) {
+                        const double rr = sim.radius[i];
+                        const double v = kFourThirdsPi * rr * rr * rr;
+                        r.heat += (double(sim.temperature[i]) - t0) * v;
+                        r.tmax = std::max(r.tmax, double(sim.temperature[i]));
+                        if (d.hasFuel) r.fuel += double(sim.fuel[i]) * v;
+                    }
+                    return r;
+                },
+                [](const H& a, const H& b) { return H{a.heat + b.heat, std::max(a.tmax, b.tmax), a.fuel + b.fuel}; });
+        });
+        const double rho0 = sim.settings.ambientDensity;
+        d.totalHeat = rho0 * double(sim.settings.combustionConstants.specificHeat) * h.heat;
+        d.maxTemperature = h.tmax;
+        d.fuelMass = rho0 * h.fuel;
+    }
     return d;
 }
 

@@ -14,6 +14,10 @@
 #include "core/timer.h"
 #include "particles/advect.h"
 #include "velocity/direct.h"
+#include "physics/baroclinic.h"
+#include "physics/combustion.h"
+#include "physics/pse.h"
+#include "physics/stretching.h"
 #include "velocity/velocity_stage.h"
 
 namespace vorton {
@@ -39,6 +43,8 @@ Status CheckFinite(const Simulation::Impl& sim, const char* stage) {
                           {"vorton velocity", detail::FirstNonFinite(sim.vel)},
                           {"vorton temperature", detail::FirstNonFinite(sim.temperature)},
                           {"tracer position", detail::FirstNonFinite(sim.tracerPos)},
+                          {"vorton fuel", detail::FirstNonFinite(sim.fuel)},
+                          {"vorton flame", detail::FirstNonFinite(sim.flame)},
                           {"tracer velocity", detail::FirstNonFinite(sim.tracerVel)}};
     for (const Item& it : items)
         if (it.index != kNone)
@@ -140,7 +146,25 @@ StepStatus Simulation::Step(float dt) {
         // 1-2. Grid, mollification and velocity from vorticity at vortons, nodes and tracers.
         detail::EvaluateVelocity(s, s.pos, &s.tracerPos, &s.vel, &s.tracerVel);
         if (!stage("velocity")) return;
-        // 3-5. Physics stages (stretching, baroclinic, combustion, PSE) are added here in pipeline order.
+        // 3-5. Physics stages in pipeline order (src/physics). A disabled stage is skipped entirely: no
+        // time, no buffers (pay for what you use).
+        const Settings& set = s.settings;
+        auto physics = [&](bool enabled, int phase, const char* name, auto&& run) {
+            if (!enabled) return true;
+            detail::PhaseTimer timer;
+            run();
+            s.times.ms[phase] += timer.Lap();
+            return stage(name);
+        };
+        if (!physics(set.stretching, kPhaseStretching, "stretching", [&] { detail::Stretch(s, dt); })) return;
+        if (!physics(set.buoyancy && set.buoyancyGain != 0.0f, kPhaseBaroclinic, "baroclinic",
+                     [&] { detail::Baroclinic(s, dt); }))
+            return;
+        if (!physics(set.combustion, kPhaseCombustion, "combustion", [&] { detail::Combust(s, dt); })) return;
+        const bool pse = set.viscosity > 0.0f;
+        if (!physics(pse, kPhasePse, "pse", [&] { detail::DiffuseVorticity(s, dt); })) return;
+        if (!physics(set.heat && set.diffusivity > 0.0f, kPhaseHeat, "heat", [&] { detail::DiffuseHeat(s, dt, pse); }))
+            return;
         // 6. Advection of vortons and tracers.
         detail::Advect(s, dt);
         if (!stage("advection")) return;

@@ -11,6 +11,7 @@
 
 #include "core/arrays.h"
 #include "grid/uniform_grid.h"
+#include "physics/physics_scratch.h"
 #include "velocity/kernel.h"
 #include "velocity/poisson.h"
 #include "velocity/treecode.h"
@@ -78,6 +79,7 @@ struct Simulation::Impl {
     VelocityContext velocity;
     detail::Vec3Array midPos, midTracerPos, vel0, tracerVel0;  ///< Midpoint integrator scratch.
     PhaseTimes times;
+    detail::PhysicsScratch physics;  ///< Scratch of stretching, baroclinic, combustion, PSE (src/physics).
 };
 
 }  // namespace vorton

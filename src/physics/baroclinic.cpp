@@ -1,0 +1,148 @@
+// SPDX-License-Identifier: MIT
+// Baroclinic generation (SPEC §6; part 4 of the article series "Fluid Simulation for Video Games"):
+//
+//   D omega / Dt = (1/rho^2) grad rho x grad p  ~  (grad rho x g) / rho0      (hydrostatic grad p = rho0 g),
+//
+// times an explicit gain (Settings::buoyancyGain, default 1; the reference hard-coded 10). With
+// rho = rho0 T0 / T (ideal gas at fixed pressure), hot fluid is light and rises.
+//
+// Budget (the validation check): with b = rho' g / rho0, Int x cross (grad rho' x g) dV = 2 g Int rho' dV
+// (integration by parts), so the linear impulse I = 1/2 Sum x cross alpha obeys dI/dt = gain Int b dV.
+//
+// Density grid: rho'_p V_p / V_cell splatted trilinearly to the nodes of this step's grid (the splat
+// conserves Int rho' dV), gradient by central differences (one-sided at the faces), interpolated back with
+// the same trilinear weights. On a collapsed axis (2-D scene) the cell thickness is the vorton spacing.
+#include "physics/baroclinic.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/parallel.h"
+
+namespace vorton::detail {
+
+namespace {
+
+constexpr double kFourThirdsPi = 4.18879020478639098;
+
+// Deterministic parallel scalar splat: particles binned by the z-cell of their stencil (stable counting
+// sort), slabs processed in even, then odd phases, so no two tasks write the same node layer.
+void SplatSlabs(const UniformGrid& g, const Vec3Array& pos, PhysicsScratch& ps) {
+    const std::size_t np = pos.size();
+    ps.density.assign(g.NodeCount(), 0.0f);
+    const int slabs = std::max(1, g.nodes[2] - 1);
+    ps.splatStart.assign(std::size_t(slabs) + 1, 0);
+    ps.splatOrder.resize(np);
+    ps.splatSlab.resize(np);
+    for (std::size_t p = 0; p < np; ++p) {
+        int k = 0;
+        if (!g.Collapsed(2)) k = std::clamp(int(std::floor((pos.z[p] - g.min.z) / g.cell[2])), 0, slabs - 1);
+        ps.splatSlab[p] = k;
+        ++ps.splatStart[std::size_t(k) + 1];
+    }
+    for (int s = 0; s < slabs; ++s) ps.splatStart[s + 1] += ps.splatStart[s];
+    {
+        std::vector<std::uint32_t> fill(ps.splatStart.begin(), ps.splatStart.end() - 1);
+        for (std::size_t p = 0; p < np; ++p) ps.splatOrder[fill[ps.splatSlab[p]]++] = std::uint32_t(p);
+    }
+    for (int phase = 0; phase < 2; ++phase) {
+        const std::size_t count = std::size_t((slabs - phase + 1) / 2);
+        ParallelChunks(count, 1, [&](std::size_t b, std::size_t e) {
+            for (std::size_t t = b; t < e; ++t) {
+                const int s = int(2 * t) + phase;
+                for (std::uint32_t o = ps.splatStart[s]; o < ps.splatStart[s + 1]; ++o) {
+                    const std::uint32_t p = ps.splatOrder[o];
+                    const float v = ps.splatValue[p];
+                    if (v == 0.0f) continue;
+                    const Stencil st = g.StencilAt(pos.get(p));
+                    for (int c = 0; c < 8; ++c) ps.density[st.index[c]] += st.weight[c] * v;
+                }
+            }
+        });
+    }
+}
+
+// grad rho' at every node: central differences, one-sided at the faces, zero on collapsed axes.
+void NodeGradient(const UniformGrid& g, PhysicsScratch& ps) {
+    const std::size_t n = g.NodeCount();
+    for (auto& v : ps.gradRho) v.resize(n);
+    ParallelChunks(std::size_t(g.nodes[2]), 1, [&](std::size_t kb, std::size_t ke) {
+        for (int k = int(kb); k < int(ke); ++k)
+            for (int j = 0; j < g.nodes[1]; ++j)
+                for (int i = 0; i < g.nodes[0]; ++i) {
+                    const int idx[3] = {i, j, k};
+                    const std::size_t c = g.Index(i, j, k);
+                    for (int b = 0; b < 3; ++b) {
+                        if (g.Collapsed(b)) {
+                            ps.gradRho[b][c] = 0.0f;
+                            continue;
+                        }
+                        int lo[3] = {i, j, k}, hi[3] = {i, j, k};
+                        lo[b] = std::max(idx[b] - 1, 0);
+                        hi[b] = std::min(idx[b] + 1, g.nodes[b] - 1);
+                        const float d = ps.density[g.Index(hi[0], hi[1], hi[2])] - ps.density[g.Index(lo[0], lo[1], lo[2])];
+                        ps.gradRho[b][c] = d / (float(hi[b] - lo[b]) * g.cell[b]);
+                    }
+                }
+    });
+}
+
+}  // namespace
+
+void BuoyancyForceIntegral(const Simulation::Impl& sim, double out[3]) {
+    out[0] = out[1] = out[2] = 0.0;
+    if (sim.temperature.size() != sim.pos.size()) return;
+    const Settings& s = sim.settings;
+    double m = 0.0;
+    for (std::size_t i = 0; i < sim.pos.size(); ++i) {
+        const double r = sim.radius[i];
+        m += double(DensityDeviation(sim.temperature[i], s.ambientDensity, s.ambientTemperature)) * kFourThirdsPi * r * r * r;
+    }
+    for (int a = 0; a < 3; ++a) out[a] = double(s.buoyancyGain) * double(s.gravity[a]) * m / double(s.ambientDensity);
+}
+
+void Baroclinic(Simulation::Impl& sim, float dt) {
+    const std::size_t n = sim.pos.size();
+    if (n == 0 || sim.temperature.size() != n) return;
+    const Settings& s = sim.settings;
+    const UniformGrid& g = sim.velocity.grid;
+    if (g.NodeCount() < 2) return;  // every vorton at one point: no gradient
+    PhysicsScratch& ps = sim.physics;
+    // Cell volume; a collapsed axis counts with the vorton spacing as thickness.
+    const float rmax = *std::max_element(sim.radius.begin(), sim.radius.end());
+    const double spacing = std::cbrt(kFourThirdsPi) * rmax;
+    double cellVolume = 1.0;
+    for (int a = 0; a < 3; ++a) cellVolume *= g.Collapsed(a) ? spacing : double(g.cell[a]);
+    const float invCell = float(1.0 / cellVolume);
+    const float rho0 = s.ambientDensity, t0 = s.ambientTemperature;
+    ps.splatValue.resize(n);
+    ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i) {
+            const float r = sim.radius[i];
+            const float v = float(kFourThirdsPi) * r * r * r;
+            ps.splatValue[i] = g.Contains(sim.pos.get(i)) ? DensityDeviation(sim.temperature[i], rho0, t0) * v * invCell : 0.0f;
+        }
+    });
+    SplatSlabs(g, sim.pos, ps);
+    NodeGradient(g, ps);
+    // d omega = dt gain (grad rho x g) / rho0 at the vortons.
+    const float scale = dt * s.buoyancyGain / rho0;
+    const Vec3 grav = s.gravity;
+    ParallelChunks(n, kParticleChunk, [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i) {
+            const Vec3 x = sim.pos.get(i);
+            if (!g.Contains(x)) continue;
+            const Stencil st = g.StencilAt(x);
+            Vec3 grad{0, 0, 0};
+            for (int c = 0; c < 8; ++c) {
+                const float w = st.weight[c];
+                grad.x += w * ps.gradRho[0][st.index[c]];
+                grad.y += w * ps.gradRho[1][st.index[c]];
+                grad.z += w * ps.gradRho[2][st.index[c]];
+            }
+            sim.vort.add(i, Cross(grad, grav) * scale);
+        }
+    });
+}
+
+}  // namespace vorton::detail

@@ -1,0 +1,342 @@
+// SPDX-License-Identifier: MIT
+// Particle strength exchange (SPEC §5; Degond & Mas-Gallic 1989, Cottet & Koumoutsakos "Vortex Methods"
+// §5.3, Eldredge, Leonard & Colonius 2002):
+//
+//   d alpha_p / dt = (2 nu / sigma^2) Sum_q (V_p alpha_q - V_q alpha_p) eta_sigma(x_p - x_q),
+//
+// i.e. d omega_p / dt = (2 nu / sigma^2) Sum_q V_q (omega_q - omega_p) eta_sigma, with the Gaussian
+// eta_sigma(x) = sigma^-3 (2 pi)^(-3/2) exp(-|x|^2 / 2 sigma^2) (SPEC: eta = zeta for the Gaussian smoothing).
+// Its second moment is Int x_i x_j eta_sigma = sigma^2 delta_ij, so the operator is nu Lap + O(sigma^2 Lap^2):
+// nu is the true kinematic viscosity, and for the continuous operator d/dt Int |x|^2 omega = 6 nu Int omega
+// exactly (the core of a Gaussian blob grows as delta^2 = delta0^2 + 4 nu t for any sigma).
+//
+// Cut-off: the Gaussian is cut at c sigma (c = kPseCutoff = 3) with the taper (1 - |x|^2/(c sigma)^2)^2, which
+// makes the kernel C^1 at the cut. A sharp cut makes the lattice sum of the second moment depend on which
+// lattice shells fall inside (-5 % at sigma = h, c = 3, measured); with the taper the lattice sum is within
+// 0.1 % of the integral for sigma >= h. The tapered kernel's second moment m(c) sigma^2 (m(3) = 0.304) is
+// renormalised to sigma^2, so nu remains the true viscosity; its effective width sqrt(mu22/mu2) = 0.74 sigma
+// sets the O(sigma^2) error of the operator, nu Lap + nu (0.74 sigma)^2 / 4 Lap^2.
+//
+// sigma = spacing of the vortons (V^(1/3) of the largest vorton): the smallest width whose lattice
+// quadrature is accurate (0.3 % at sigma = 0.8 h, 12 % at sigma = r = 0.62 h; Poisson summation error
+// ~ exp(-2 pi^2 sigma_eff^2 / h^2)); smaller sigma means a smaller O(sigma^2) error and fewer neighbours.
+//
+// Heat: the same operator with kappa on T, conserving the heat content Sum (T - T0) V.
+//
+// Determinism: a gather formulation. Every vorton sums its own exchange over the vortons of the 27
+// cells around its cell, in a fixed order (rows of the sorted partition), from a snapshot of the
+// values; it writes only itself. The pair term computed from either side is the exact negative
+// (x_q - x_p = -(x_p - x_q) in IEEE arithmetic), so total circulation and heat change only by the
+// rounding of the per-vorton sums. No races, bits independent of the thread count and of the SIMD width
+// (targets of one cell in blocks of 16, each lane summing in the same order; exp is a fixed polynomial
+// so no libm variant can change the bits).
+#include "physics/pse.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/parallel.h"
+
+namespace vorton::detail {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kLanes = 16;
+constexpr int kRadixBits = 11;
+
+// exp(-x) for x in [0, 4.5] (cut-off c = 3): degree-6 Taylor of exp(-x/16), squared four times. Relative
+// error < 1e-6 (truncation 6e-7 at x = 4.5, rounding ~16 ulp). Only + and *, so it vectorises and gives
+// the same bits on every ISA (-ffp-contract=off).
+inline float ExpNeg(float x) {
+    const float y = x * (1.0f / 16.0f);
+    float p = 1.0f - y * (1.0f / 6.0f);
+    p = 1.0f - y * (1.0f / 5.0f) * p;
+    p = 1.0f - y * (1.0f / 4.0f) * p;
+    p = 1.0f - y * (1.0f / 3.0f) * p;
+    p = 1.0f - y * (1.0f / 2.0f) * p;
+    p = 1.0f - y * p;
+    p = p * p;
+    p = p * p;
+    p = p * p;
+    return p * p;
+}
+
+// Sources [b, e) of the sorted snapshot against 16 target lanes; acc[c][k] += V_q eta_t (f_q - f_p) with
+// the tapered kernel eta_t = exp(-d^2 / 2 sigma^2) (1 - d^2 / (c sigma)^2)^2 (normalisation in the caller).
+template <int C>
+inline __attribute__((always_inline)) void PseBody(const float* __restrict sx, const float* __restrict sy,
+                                                   const float* __restrict sz, const float* __restrict sv,
+                                                   const float* const* sf, std::size_t b, std::size_t e,
+                                                   const float* __restrict px, const float* __restrict py,
+                                                   const float* __restrict pz, const float (*pf)[kLanes],
+                                                   float inv2s2, float invCut2, float (*acc)[kLanes]) {
+    const float xmax = 0.5f * kPseCutoff * kPseCutoff;
+    float a[C][kLanes];
+    for (int c = 0; c < C; ++c)
+        for (int k = 0; k < kLanes; ++k) a[c][k] = acc[c][k];
+    for (std::size_t j = b; j < e; ++j) {
+        const float xj = sx[j], yj = sy[j], zj = sz[j], vj = sv[j];
+        float fj[C];
+        for (int c = 0; c < C; ++c) fj[c] = sf[c][j];
+        for (int k = 0; k < kLanes; ++k) {
+            const float dx = px[k] - xj, dy = py[k] - yj, dz = pz[k] - zj;
+            const float d2 = dx * dx + dy * dy + dz * dz;
+            const float t = 1.0f - d2 * invCut2;
+            const float w = t > 0.0f ? vj * ExpNeg(std::min(d2 * inv2s2, xmax)) * (t * t) : 0.0f;
+            for (int c = 0; c < C; ++c) a[c][k] += w * (fj[c] - pf[c][k]);
+        }
+    }
+    for (int c = 0; c < C; ++c)
+        for (int k = 0; k < kLanes; ++k) acc[c][k] = a[c][k];
+}
+
+__attribute__((target_clones("avx512f", "avx2", "default"))) void PseBlock3(
+    const float* sx, const float* sy, const float* sz, const float* sv, const float* const* sf, std::size_t b,
+    std::size_t e, const float* px, const float* py, const float* pz, const float (*pf)[kLanes], float inv2s2,
+    float invCut2, float (*acc)[kLanes]) {
+    PseBody<3>(sx, sy, sz, sv, sf, b, e, px, py, pz, pf, inv2s2, invCut2, acc);
+}
+
+__attribute__((target_clones("avx512f", "avx2", "default"))) void PseBlock1(
+    const float* sx, const float* sy, const float* sz, const float* sv, const float* const* sf, std::size_t b,
+    std::size_t e, const float* px, const float* py, const float* pz, const float (*pf)[kLanes], float inv2s2,
+    float invCut2, float (*acc)[kLanes]) {
+    PseBody<1>(sx, sy, sz, sv, sf, b, e, px, py, pz, pf, inv2s2, invCut2, acc);
+}
+
+// Stable LSD radix sort of (key, order) by key.
+void RadixSort(PsePartition* p, int bits) {
+    const std::size_t n = p->key.size();
+    p->keyTmp.resize(n);
+    p->orderTmp.resize(n);
+    const std::uint32_t buckets = 1u << kRadixBits;
+    for (int shift = 0; shift < bits; shift += kRadixBits) {
+        p->count.assign(buckets + 1, 0);
+        for (std::size_t i = 0; i < n; ++i) ++p->count[((p->key[i] >> shift) & (buckets - 1)) + 1];
+        for (std::uint32_t d = 0; d < buckets; ++d) p->count[d + 1] += p->count[d];
+        for (std::size_t i = 0; i < n; ++i) {
+            const std::uint32_t slot = p->count[(p->key[i] >> shift) & (buckets - 1)]++;
+            p->keyTmp[slot] = p->key[i];
+            p->orderTmp[slot] = p->order[i];
+        }
+        p->key.swap(p->keyTmp);
+        p->order.swap(p->orderTmp);
+    }
+}
+
+// One exchange pass over channels f (C = 1 or 3) of the sorted snapshot: out[c][slot] = coef * Sum.
+template <int C>
+void Exchange(const PsePartition& p, float sigma, float coef, std::vector<float>* out) {
+    const float inv2s2 = 1.0f / (2.0f * sigma * sigma);
+    const float cut = kPseCutoff * sigma;
+    const float invCut2 = 1.0f / (cut * cut);
+    const std::size_t cells = p.cellKey.size();
+    const float* sf[3] = {p.f[0].data(), C > 1 ? p.f[1].data() : nullptr, C > 2 ? p.f[2].data() : nullptr};
+    ParallelChunks(cells, 8, [&](std::size_t cb, std::size_t ce) {
+        alignas(64) float px[kLanes], py[kLanes], pz[kLanes];
+        alignas(64) float pf[3][kLanes];
+        alignas(64) float acc[3][kLanes];
+        std::size_t runB[9], runE[9];
+        for (std::size_t c = cb; c < ce; ++c) {
+            // The 9 rows (dj, dk) of three cells i-1..i+1 each: one contiguous key range per row.
+            const std::uint64_t key = p.cellKey[c];
+            int runs = 0;
+            for (int dk = -1; dk <= 1; ++dk)
+                for (int dj = -1; dj <= 1; ++dj) {
+                    const std::int64_t off = std::int64_t(p.nx) * (dj + std::int64_t(p.ny) * dk);
+                    const std::uint64_t lo = std::uint64_t(std::int64_t(key) + off - 1);
+                    const std::uint64_t hi = std::uint64_t(std::int64_t(key) + off + 1);
+                    const auto first = std::lower_bound(p.cellKey.begin(), p.cellKey.end(), lo);
+                    const auto last = std::upper_bound(first, p.cellKey.end(), hi);
+                    if (first == last) continue;
+                    runB[runs] = p.cellStart[std::size_t(first - p.cellKey.begin())];
+                    runE[runs] = p.cellStart[std::size_t(last - p.cellKey.begin())];
+                    ++runs;
+                }
+            const std::size_t tb = p.cellStart[c], te = p.cellStart[c + 1];
+            for (std::size_t t0 = tb; t0 < te; t0 += kLanes) {
+                const std::size_t m = std::min<std::size_t>(kLanes, te - t0);
+                for (std::size_t k = 0; k < std::size_t(kLanes); ++k) {
+                    const std::size_t t = t0 + std::min(k, m - 1);  // pad with the last target
+                    px[k] = p.x[t];
+                    py[k] = p.y[t];
+                    pz[k] = p.z[t];
+                    for (int ch = 0; ch < C; ++ch) {
+                        pf[ch][k] = sf[ch][t];
+                        acc[ch][k] = 0.0f;
+                    }
+                }
+                for (int r = 0; r < runs; ++r) {
+                    if (C == 3)
+                        PseBlock3(p.x.data(), p.y.data(), p.z.data(), p.vol.data(), sf, runB[r], runE[r], px, py, pz,
+                                  pf, inv2s2, invCut2, acc);
+                    else
+                        PseBlock1(p.x.data(), p.y.data(), p.z.data(), p.vol.data(), sf, runB[r], runE[r], px, py, pz,
+                                  pf, inv2s2, invCut2, acc);
+                }
+                for (std::size_t k = 0; k < m; ++k)
+                    for (int ch = 0; ch < C; ++ch) out[ch][t0 + k] = coef * acc[ch][k];
+            }
+        }
+    });
+}
+
+// Snapshot of positions and volumes in sorted order.
+void SnapshotGeometry(const Simulation::Impl& sim, PsePartition* p) {
+    const std::size_t n = p->order.size();
+    for (auto* v : {&p->x, &p->y, &p->z, &p->vol}) v->resize(n);
+    ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
+        for (std::size_t s = b; s < e; ++s) {
+            const std::uint32_t id = p->order[s];
+            p->x[s] = sim.pos.x[id];
+            p->y[s] = sim.pos.y[id];
+            p->z[s] = sim.pos.z[id];
+            const float r = sim.radius[id];
+            p->vol[s] = float(4.0 / 3.0 * kPi) * r * r * r;
+        }
+    });
+}
+
+// Explicit sub-steps of a PSE with coefficient `diff` (nu or kappa) on channels `fields` (C of them). With
+// `residual` (one channel only) the update is compensated: the rounding error of T + dT is kept per vorton
+// and added to the next exchange (Fast2Sum, exact since |T| >> |dT|), so heat that a float at 300 K cannot
+// hold is not lost systematically in the cold tails.
+template <int C>
+void DiffuseChannels(Simulation::Impl& sim, float dt, float diff, std::vector<float>* const* fields,
+                     std::vector<float>* residual) {
+    PhysicsScratch& ps = sim.physics;
+    PsePartition& p = ps.pse;
+    const std::size_t n = p.order.size();
+    const float sigma = ps.pseSigma;
+    const double rate = 2.0 * diff / (double(sigma) * sigma);
+    const int sub = std::max(1, int(std::ceil(double(dt) * rate / kPseMaxStep)));
+    ps.pseSubsteps = sub;
+    const double h = double(dt) / sub;
+    // coef = h (2 kappa / (m sigma^2)) sigma^-3 (2 pi)^(-3/2): the tapered kernel's second moment m sigma^2
+    // is renormalised to sigma^2 so that kappa (nu) is the true diffusivity (viscosity).
+    const float coef = float(h * rate / (PseSecondMoment(kPseCutoff) * double(sigma) * sigma * sigma *
+                                         std::pow(2.0 * kPi, 1.5)));
+    std::vector<float>* delta = p.delta;
+    for (int c = 0; c < C; ++c) {
+        p.f[c].resize(n);
+        delta[c].resize(n);
+    }
+    for (int it = 0; it < sub; ++it) {
+        ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
+            for (std::size_t s = b; s < e; ++s)
+                for (int c = 0; c < C; ++c) p.f[c][s] = (*fields[c])[p.order[s]];
+        });
+        Exchange<C>(p, sigma, coef, delta);
+        ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
+            for (std::size_t s = b; s < e; ++s) {
+                const std::uint32_t id = p.order[s];
+                if (residual) {
+                    const float y = delta[0][s] + (*residual)[id];
+                    const float t = p.f[0][s] + y;
+                    (*residual)[id] = y - (t - p.f[0][s]);
+                    (*fields[0])[id] = t;
+                } else {
+                    for (int c = 0; c < C; ++c) (*fields[c])[id] = p.f[c][s] + delta[c][s];
+                }
+            }
+        });
+    }
+}
+
+void Prepare(Simulation::Impl& sim) {
+    PhysicsScratch& ps = sim.physics;
+    ps.pseSigma = PseSigma(sim.radius);
+    BuildPsePartition(sim.pos, kPseCutoff * ps.pseSigma, &ps.pse);
+    SnapshotGeometry(sim, &ps.pse);
+}
+
+}  // namespace
+
+float PseSigma(const std::vector<float>& radius) {
+    if (radius.empty()) return 0.0f;
+    const float rmax = *std::max_element(radius.begin(), radius.end());
+    // (4/3 pi)^(1/3) r = V^(1/3), the lattice spacing of vortons of radius r.
+    return kPseSigmaPerSpacing * float(std::cbrt(4.0 / 3.0 * kPi)) * rmax;
+}
+
+double PseSecondMoment(double c) {
+    // m(c) = (4 pi / 3) Int_0^c r^4 (2 pi)^(-3/2) exp(-r^2/2) (1 - r^2/c^2)^2 dr (composite Simpson, 2048
+    // intervals: the integrand is smooth, error < 1e-12).
+    const int n = 2048;
+    const double h = c / n;
+    double sum = 0.0;
+    for (int i = 0; i <= n; ++i) {
+        const double r = i * h, t = 1.0 - (r * r) / (c * c);
+        const double f = r * r * r * r * std::exp(-0.5 * r * r) * t * t;
+        sum += f * (i == 0 || i == n ? 1.0 : (i % 2 ? 4.0 : 2.0));
+    }
+    return 4.0 * kPi / 3.0 * std::pow(2.0 * kPi, -1.5) * sum * h / 3.0;
+}
+
+void BuildPsePartition(const Vec3Array& pos, float cell, PsePartition* p) {
+    const std::size_t n = pos.size();
+    p->cell = cell;
+    p->key.resize(n);
+    p->order.resize(n);
+    p->cellKey.clear();
+    p->cellStart.clear();
+    if (n == 0) return;
+    // Exact bounds (min/max do not depend on order); huge extents clamp to 2^20 cells per axis, which
+    // only merges far-away cells (partners are still tested by distance), never drops a neighbour.
+    double lo[3], hi[3];
+    const std::vector<float>* axis[3] = {&pos.x, &pos.y, &pos.z};
+    for (int a = 0; a < 3; ++a) {
+        const auto mm = std::minmax_element(axis[a]->begin(), axis[a]->end());
+        lo[a] = *mm.first;
+        hi[a] = *mm.second;
+    }
+    const double inv = 1.0 / double(cell);
+    std::uint64_t dims[3];
+    for (int a = 0; a < 3; ++a) dims[a] = std::uint64_t(std::min(std::floor((hi[a] - lo[a]) * inv), double(1 << 20))) + 3;
+    p->nx = dims[0];
+    p->ny = dims[1];
+    p->nz = dims[2];
+    ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i) {
+            std::uint64_t c[3];
+            for (int a = 0; a < 3; ++a) {
+                const double t = std::floor((double((*axis[a])[i]) - lo[a]) * inv);
+                c[a] = 1 + std::uint64_t(std::clamp(t, 0.0, double(dims[a] - 3)));
+            }
+            p->key[i] = c[0] + dims[0] * (c[1] + dims[1] * c[2]);
+            p->order[i] = std::uint32_t(i);
+        }
+    });
+    const double total = double(dims[0]) * double(dims[1]) * double(dims[2]);
+    const int bits = std::max(1, int(std::ceil(std::log2(total))));
+    RadixSort(p, bits);
+    for (std::size_t s = 0; s < n; ++s)
+        if (s == 0 || p->key[s] != p->key[s - 1]) {
+            p->cellKey.push_back(p->key[s]);
+            p->cellStart.push_back(std::uint32_t(s));
+        }
+    p->cellStart.push_back(std::uint32_t(n));
+}
+
+void DiffuseVorticity(Simulation::Impl& sim, float dt) {
+    const float nu = sim.settings.viscosity;
+    if (!(nu > 0.0f) || sim.pos.size() == 0) return;
+    Prepare(sim);
+    std::vector<float>* fields[3] = {&sim.vort.x, &sim.vort.y, &sim.vort.z};
+    DiffuseChannels<3>(sim, dt, nu, fields, nullptr);
+}
+
+void DiffuseHeat(Simulation::Impl& sim, float dt, bool reusePartition) {
+    const float kappa = sim.settings.diffusivity;
+    if (!sim.settings.heat || !(kappa > 0.0f) || sim.pos.size() == 0) return;
+    if (!reusePartition || sim.physics.pse.order.size() != sim.pos.size()) Prepare(sim);
+    std::vector<float>* fields[1] = {&sim.temperature};
+    // The residuals follow vorton ids; after vortons were added or removed they restart from zero (a
+    // stale residual would only move < 1 ulp of heat between vortons).
+    std::vector<float>& res = sim.physics.heatResidual;
+    if (res.size() != sim.pos.size()) res.assign(sim.pos.size(), 0.0f);
+    DiffuseChannels<1>(sim, dt, kappa, fields, &res);
+}
+
+}  // namespace vorton::detail
