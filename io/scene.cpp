@@ -180,7 +180,7 @@ void ParseSimulation(const json& j, Scene* scene) {
     s.trackJerk = o.Bool("track_jerk", s.trackJerk);
 }
 
-VortonDistribution ParseVortonDist(const json& j, const std::string& path, float ambientT) {
+VortonDistribution ParseVortonDist(const json& j, const std::string& path, float ambientT, float ambientDensity) {
     Obj o(j, path);
     VortonDistribution d;
     const std::string type = o.String("type", "");
@@ -224,6 +224,10 @@ VortonDistribution ParseVortonDist(const json& j, const std::string& path, float
         b.radius = float(o.Number("radius", b.radius, 1e-9, kBig));
         b.vorticity = o.Vector("vorticity", b.vorticity);
         b.temperatureExcess = float(o.Number("temperature", 0, -kBig, kBig));
+        // "density": peak rho' in kg/m^3, stored relative to rho0 (heavy = cold: T = T0 / (1 + rho'/rho0 f)).
+        const double rho0 = ambientDensity;
+        b.densityExcess = float(o.Number("density", 0, -rho0 * (1 - 1e-6), kBig) / rho0);
+        if (o.Has("density") && o.Has("temperature")) Fail(o.Path("density"), "give temperature or density, not both");
         b.count = int(o.Int("count", b.count, 1, 50000000));
     } else if (type == "noise-box") {
         d.type = VortonDistribution::Type::NoiseBox;
@@ -233,10 +237,104 @@ VortonDistribution ParseVortonDist(const json& j, const std::string& path, float
         n.count = int(o.Int("count", n.count, 1, 50000000));
         n.magnitude = float(o.Number("magnitude", n.magnitude, 0, kBig));
         n.seed = std::uint64_t(o.Int("seed", 1, 0, 1L << 62));
+    } else if (type == "sheet") {
+        d.type = VortonDistribution::Type::Sheet;
+        SheetDesc& sh = d.sheet;
+        sh.center = o.Vector("center", sh.center);
+        sh.normal = o.Vector("normal", sh.normal);
+        if (Length(sh.normal) == 0) Fail(o.Path("normal"), "must be non-zero");
+        sh.velocityJump = o.Vector("velocity_jump", sh.velocityJump);
+        const Vec3 n = sh.normal / Length(sh.normal);
+        if (!(Length(sh.velocityJump - n * Dot(sh.velocityJump, n)) > 0))
+            Fail(o.Path("velocity_jump"), "must have a non-zero component along the sheet");
+        sh.length = float(o.Number("length", sh.length, 1e-9, kBig));
+        sh.width = float(o.Number("width", sh.width, 1e-9, kBig));
+        sh.thickness = float(o.Number("thickness", sh.thickness, 1e-9, kBig));
+        sh.perturbation = float(o.Number("perturbation", sh.perturbation, 0, kBig));
+        sh.wavelength = float(o.Number("wavelength", sh.wavelength, 1e-9, kBig));
+        sh.count = int(o.Int("count", sh.count, 1, 50000000));
+    } else if (type == "tube") {
+        d.type = VortonDistribution::Type::Tube;
+        TubeDesc& t = d.tube;
+        t.center = o.Vector("center", t.center);
+        t.axis = o.Vector("axis", t.axis);
+        if (Length(t.axis) == 0) Fail(o.Path("axis"), "must be non-zero");
+        t.coreRadius = float(o.Number("core_radius", t.coreRadius, 1e-9, kBig));
+        t.length = float(o.Number("length", t.length, 1e-9, kBig));
+        const std::string prof = o.String("profile", "gaussian");
+        if (prof == "gaussian")
+            t.profile = RingProfile::Gaussian;
+        else if (prof == "uniform")
+            t.profile = RingProfile::Uniform;
+        else
+            Fail(o.Path("profile"), "unknown profile \"" + prof + "\" (gaussian or uniform)");
+        t.circulation = float(o.Number("circulation", t.circulation, -kBig, kBig));
+        t.perturbation = float(o.Number("perturbation", t.perturbation, 0, kBig));
+        t.wavelength = float(o.Number("wavelength", t.wavelength, 1e-9, kBig));
+        t.count = int(o.Int("count", t.count, 1, 50000000));
     } else {
         Fail(o.Path("type"), type.empty() ? "missing distribution type" : "unknown distribution type \"" + type + "\"");
     }
     return d;
+}
+
+// Components of a spread must be >= 0.
+Vec3 Spread(Obj& o, const std::string& k) {
+    const Vec3 v = o.Vector(k, Vec3{0, 0, 0});
+    for (int a = 0; a < 3; ++a)
+        if (v[a] < 0) Fail(o.Path(k) + "[" + std::to_string(a) + "]", "a spread must be >= 0");
+    return v;
+}
+
+EmitterDesc ParseEmitter(const json& j, const std::string& path, int index, float ambientT) {
+    Obj o(j, path);
+    EmitterDesc e;
+    const std::string type = o.String("type", "");
+    if (!Parse(type, &e.type))
+        Fail(o.Path("type"), type.empty() ? "missing emitter type (tracer or vorton)"
+                                          : "unknown emitter type \"" + type + "\" (tracer or vorton)");
+    e.rate = float(o.Number("rate", e.rate, 0, 1e9));
+    e.maxAge = float(o.Number("max_age", e.maxAge, 0, kBig));
+    e.period = float(o.Number("period", e.period, 0, kBig));
+    e.duty = float(o.Number("duty", e.duty, 0, 1));
+    if (!(e.duty > 0)) Fail(o.Path("duty"), "must be > 0");
+    e.seed = std::uint64_t(o.Int("seed", index + 1, 0, 1L << 62));
+    const std::string shape = o.String("shape", "box");
+    if (!Parse(shape, &e.shape)) Fail(o.Path("shape"), "unknown shape \"" + shape + "\" (box or ring)");
+    if (e.shape == EmitterShape::Box) {
+        e.min = o.Vector("min", e.min);
+        e.max = o.Vector("max", e.max);
+        for (int a = 0; a < 3; ++a)
+            if (e.max[a] < e.min[a]) Fail(o.Path("max"), "must be >= min on every axis");
+    } else {
+        e.center = o.Vector("center", e.center);
+        e.axis = o.Vector("axis", e.axis);
+        if (Length(e.axis) == 0) Fail(o.Path("axis"), "must be non-zero");
+        e.ringRadius = float(o.Number("ring_radius", e.ringRadius, 1e-9, kBig));
+        e.ringWidth = float(o.Number("ring_width", e.ringWidth, 0, kBig));
+        if (!(e.ringWidth < 2 * e.ringRadius)) Fail(o.Path("ring_width"), "must be < 2 ring_radius");
+        e.ringHeight = float(o.Number("ring_height", e.ringHeight, 0, kBig));
+    }
+    e.velocity = o.Vector("velocity", e.velocity);
+    e.velocitySpread = Spread(o, "velocity_spread");
+    if (e.type == EmitterType::Vorton) {
+        e.vorticity = o.Vector("vorticity", e.vorticity);
+        e.vorticitySpread = Spread(o, "vorticity_spread");
+        e.radius = float(o.Number("radius", e.radius, 1e-9, kBig));
+        e.temperature = float(o.Number("temperature", ambientT, 1e-6, kBig));
+        e.temperatureSpread = float(o.Number("temperature_spread", 0, 0, kBig));
+        if (!(e.temperatureSpread < e.temperature)) Fail(o.Path("temperature_spread"), "must be < temperature");
+        e.fuel = float(o.Number("fuel", 0, 0, 1));
+        e.fuelSpread = float(o.Number("fuel_spread", 0, 0, 1));
+        if (e.fuel - e.fuelSpread < 0 || e.fuel + e.fuelSpread > 1) Fail(o.Path("fuel_spread"), "fuel +- fuel_spread must stay in [0, 1]");
+        e.flame = float(o.Number("flame", 0, 0, 1));
+        e.flameSpread = float(o.Number("flame_spread", 0, 0, 1));
+        if (e.flame - e.flameSpread < 0 || e.fuel + e.fuelSpread + e.flame + e.flameSpread > 1)
+            Fail(o.Path("flame_spread"), "flame - flame_spread must be >= 0 and fuel + fuel_spread + flame + flame_spread <= 1");
+    }
+    const Status st = Validate(e);  // backstop: the library's own checks
+    if (!st.ok()) Fail(path, st.message);
+    return e;
 }
 
 TracerDistribution ParseTracerDist(const json& j, const std::string& path) {
@@ -273,12 +371,19 @@ Status ParseScene(const std::string& text, const std::string& source, Scene* out
             if (!v->is_array()) Fail("$.vortons", "expected a list of distributions");
             for (std::size_t i = 0; i < v->size(); ++i)
                 scene.vortons.push_back(ParseVortonDist((*v)[i], "$.vortons[" + std::to_string(i) + "]",
-                                                        scene.settings.ambientTemperature));
+                                                        scene.settings.ambientTemperature,
+                                                        scene.settings.ambientDensity));
         }
         if (const json* t = root.Get("tracers")) {
             if (!t->is_array()) Fail("$.tracers", "expected a list of distributions");
             for (std::size_t i = 0; i < t->size(); ++i)
                 scene.tracers.push_back(ParseTracerDist((*t)[i], "$.tracers[" + std::to_string(i) + "]"));
+        }
+        if (const json* e = root.Get("emitters")) {
+            if (!e->is_array()) Fail("$.emitters", "expected a list of emitters");
+            for (std::size_t i = 0; i < e->size(); ++i)
+                scene.emitters.push_back(ParseEmitter((*e)[i], "$.emitters[" + std::to_string(i) + "]", int(i),
+                                                      scene.settings.ambientTemperature));
         }
     } catch (const PathError& e) {
         return Status::Invalid(source + ": " + e.message);
@@ -334,6 +439,8 @@ Status BuildParticles(const Scene& scene, long vortonCount, long tracerCount, st
         using T = VortonDistribution::Type;
         scalable += d.type == T::Ring ? d.ring.count : d.type == T::GaussianBlob ? d.blob.count
                                                   : d.type == T::NoiseBox      ? d.noise.count
+                                                  : d.type == T::Sheet         ? d.sheet.count
+                                                  : d.type == T::Tube          ? d.tube.count
                                                                                : 0;
     }
     const double vscale = vortonCount > 0 && scalable > 0 ? double(vortonCount) / double(scalable) : 1.0;
@@ -358,6 +465,18 @@ Status BuildParticles(const Scene& scene, long vortonCount, long tracerCount, st
                 NoiseBoxDesc n = d.noise;
                 n.count = scaled(n.count);
                 st = MakeNoiseBox(n, vortons);
+                break;
+            }
+            case VortonDistribution::Type::Sheet: {
+                SheetDesc sh = d.sheet;
+                sh.count = scaled(sh.count);
+                st = MakeSheet(sh, t0, vortons);
+                break;
+            }
+            case VortonDistribution::Type::Tube: {
+                TubeDesc t = d.tube;
+                t.count = scaled(t.count);
+                st = MakeTube(t, t0, vortons);
                 break;
             }
             case VortonDistribution::Type::Single:
@@ -386,6 +505,10 @@ std::unique_ptr<Simulation> CreateSimulation(const Scene& scene, long vortonCoun
     if (st.ok()) sim = Simulation::Create(scene.settings, &st, hostArena);
     if (st.ok()) st = sim->AddVortons(v);
     if (st.ok()) st = sim->AddTracers(t);
+    for (std::size_t i = 0; st.ok() && i < scene.emitters.size(); ++i) {
+        st = sim->AddEmitter(scene.emitters[i]);
+        if (!st.ok()) st = Status::Invalid("$.emitters[" + std::to_string(i) + "]: " + st.message);
+    }
     if (status) *status = st;
     return st.ok() ? std::move(sim) : nullptr;
 }

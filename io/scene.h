@@ -12,10 +12,12 @@ namespace vorton::io {
 
 /// One vorton distribution of a scene, kept as a description so counts can be overridden (--vortons).
 struct VortonDistribution {
-    enum class Type { Ring, Single, GaussianBlob, NoiseBox } type = Type::Ring;
+    enum class Type { Ring, Single, GaussianBlob, NoiseBox, Sheet, Tube } type = Type::Ring;
     RingDesc ring;
     GaussianBlobDesc blob;
     NoiseBoxDesc noise;
+    SheetDesc sheet;
+    TubeDesc tube;
     std::vector<VortonDesc> singles;
 };
 
@@ -31,6 +33,7 @@ struct Scene {
     int steps = 300;          ///< Default run length.
     std::vector<VortonDistribution> vortons;
     std::vector<TracerDistribution> tracers;
+    std::vector<EmitterDesc> emitters;  ///< Added to the simulation in file order ("emitters").
 };
 
 /// Parses scene JSON text; `source` names the text in messages (a file name).
@@ -47,7 +50,8 @@ std::vector<std::string> BuiltinScenes();
 Status BuildParticles(const Scene& scene, long vortonCount, long tracerCount, std::vector<VortonDesc>* vortons,
                       std::vector<Vec3>* tracers);
 
-/// Convenience: create a simulation from a scene (settings + particles).
+/// Convenience: create a simulation from a scene (settings + particles + emitters; emitter rates are not
+/// rescaled by vortonCount / tracerCount).
 std::unique_ptr<Simulation> CreateSimulation(const Scene& scene, long vortonCount, long tracerCount, Status* status,
                                              tbb::task_arena* hostArena = nullptr);
 

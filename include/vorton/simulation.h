@@ -9,6 +9,7 @@
 
 #include <oneapi/tbb/task_arena.h>
 
+#include "vorton/emitter.h"
 #include "vorton/math.h"
 #include "vorton/settings.h"
 #include "vorton/span.h"
@@ -54,10 +55,19 @@ struct PhaseTimes {
     static const char* Name(int i);  ///< "grid", "tree", "velocity", "stretching", ...
 };
 
+/// Tracer scalars sampled from the grids for rendering (SPEC §6), one value per tracer in id order. A span
+/// is empty when its channel does not exist: temperature (K) needs Settings::heat; fuel, flame and smoke
+/// mass fractions need Settings::combustion. Updated at the end of every step; tracers added between
+/// steps read ambient values until the next step.
+struct TracerScalarSpans {
+    Span<const float> temperature, fuel, flame, smoke;
+};
+
 /// Result of Step(): ok, or what went wrong (capacity, non-finite state naming step and stage).
 struct StepStatus {
     Status status;
     int substeps = 1;
+    /// An emitter was stopped this step by Settings::maxVortons / maxTracers (the status stays Ok).
     bool capacityReached = false;
     bool ok() const { return status.ok(); }
 };
@@ -80,6 +90,15 @@ public:
     Status AddTracers(const Vec3* positions, std::size_t count);
     Status AddTracers(const std::vector<Vec3>& p) { return AddTracers(p.data(), p.size()); }
 
+    /// Adds an emitter (validated; message names the field). It runs at the end of every following step
+    /// (SPEC §2 step 8), after the emitters added before it. Adding the first emitter creates the particle
+    /// age channels; particles present then start at age 0 and never die (lifetime 0).
+    Status AddEmitter(const EmitterDesc& desc, EmitterHandle* handle = nullptr);
+    /// Removes an emitter; the particles it emitted stay (and still die at their age). InvalidArgument for
+    /// an unknown handle.
+    Status RemoveEmitter(EmitterHandle handle);
+    std::size_t EmitterCount() const;
+
     /// Advances by dt seconds (dt > 0, finite). Never throws; a non-finite state is reported, not kept
     /// silently: the status names the step and the stage that produced it.
     StepStatus Step(float dt);
@@ -97,6 +116,11 @@ public:
     Vec3Span VortonVelocities() const;  ///< Velocity used by the last step's advection (m/s).
     Vec3Span TracerPositions() const;
     Vec3Span TracerVelocities() const;
+    /// Ages in s since birth (emitted particles) or since the first AddEmitter (others); empty while the
+    /// simulation has never had an emitter.
+    Span<const float> VortonAges() const;
+    Span<const float> TracerAges() const;
+    TracerScalarSpans TracerScalars() const;
 
     /// Velocity induced at arbitrary points by the current vortons (direct sum, mollified as last step).
     void SampleVelocity(const Vec3* points, std::size_t count, Vec3* out) const;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "vorton/distributions.h"
+#include "vorton/emitter.h"
 #include "vorton/math.h"
 #include "vorton/settings.h"
 #include "vorton/simulation.h"

@@ -219,6 +219,10 @@ std::uint64_t HashState(const Simulation::Impl& sim) {
         if (!sim.temperature.empty()) f.Value(sim.temperature[i]);
         if (!sim.fuel.empty()) f.Value(sim.fuel[i]);
         if (!sim.flame.empty()) f.Value(sim.flame[i]);
+        if (!sim.vortonAge.empty()) {
+            f.Value(sim.vortonAge[i]);
+            f.Value(sim.vortonLifetime[i]);
+        }
     }
     f.Value(nt);
     for (std::size_t i = 0; i < nt; ++i) {
@@ -230,6 +234,20 @@ std::uint64_t HashState(const Simulation::Impl& sim) {
             f.Value(sim.tracerVel.y[i]);
             f.Value(sim.tracerVel.z[i]);
         }
+        if (!sim.tracerAge.empty()) {
+            f.Value(sim.tracerAge[i]);
+            f.Value(sim.tracerLifetime[i]);
+        }
+        for (const std::vector<float>* c : {&sim.tracerTemperature, &sim.tracerFuel, &sim.tracerFlame, &sim.tracerSmoke})
+            if (c->size() == nt) f.Value((*c)[i]);
+    }
+    // Emitters: the carry-over and the emission counters decide every future emission (nothing for a
+    // simulation without emitters, so its hash is unchanged).
+    if (!sim.emitters.empty()) f.Value(std::uint64_t(sim.emitters.size()));
+    for (const EmitterState& e : sim.emitters) {
+        f.Value(e.id);
+        f.Value(e.carry);
+        f.Value(e.emitted);
     }
     return f.h;
 }

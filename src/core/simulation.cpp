@@ -114,6 +114,7 @@ Status Simulation::AddVortons(const VortonDesc* v, std::size_t count) {
         }
     }
     s.vel.assign(s.pos.size(), 0.0f);
+    detail::AppendAges(s, count, 0);
     return {};
 }
 
@@ -126,6 +127,8 @@ Status Simulation::AddTracers(const Vec3* p, std::size_t count) {
                                                  " exceed settings.maxTracers = " + std::to_string(s.settings.maxTracers)};
     for (std::size_t i = 0; i < count; ++i) s.tracerPos.push_back(p[i]);
     s.tracerVel.resize(s.tracerPos.size());
+    detail::AppendAges(s, 0, count);
+    detail::AppendAmbientTracerScalars(s, count);
     return {};
 }
 
@@ -170,6 +173,12 @@ StepStatus Simulation::Step(float dt) {
         if (!stage("advection")) return;
         // Jerk metric from the new positions (SPEC §8).
         detail::UpdateJerk(s, dt);
+        // 8. Emit and kill particles (particles/emitters.h), then sample the tracer scalars for rendering.
+        detail::PhaseTimer emitTimer;
+        detail::EmitAndKill(s, dt, &result.capacityReached);
+        detail::SampleTracerScalars(s);
+        s.times.ms[kPhaseEmit] += emitTimer.Lap();
+        if (!stage("emit")) return;
     });
     s.step += 1;
     s.time += dt;

@@ -11,6 +11,8 @@
 
 #include "core/arrays.h"
 #include "grid/uniform_grid.h"
+#include "particles/emitters.h"
+#include "particles/tracer_scalars.h"
 #include "physics/physics_scratch.h"
 #include "velocity/kernel.h"
 #include "velocity/poisson.h"
@@ -72,6 +74,21 @@ struct Simulation::Impl {
 
     // Tracers.
     detail::Vec3Array tracerPos, tracerVel;
+
+    // Emitters and particle ages (particles/emitters.cpp). The age channels exist once an emitter has been
+    // added (hasAges): age in s since birth, lifetime in s (0 = never dies). Killing compacts every
+    // per-vorton / per-tracer array stably: a new per-particle array must be added to CompactVortons /
+    // CompactTracers there.
+    std::vector<detail::EmitterState> emitters;
+    std::uint32_t nextEmitterId = 1;
+    bool hasAges = false;
+    std::vector<float> vortonAge, vortonLifetime, tracerAge, tracerLifetime;
+    std::vector<std::uint8_t> killScratch;  ///< Per-particle "dies this step" flags.
+
+    // Tracer scalars for rendering (particles/tracer_scalars.cpp), sampled from grids at the end of each
+    // step: temperature only when settings.heat, fuel/flame/smoke only when settings.combustion.
+    std::vector<float> tracerTemperature, tracerFuel, tracerFlame, tracerSmoke;
+    detail::TracerScalarGrid tracerScalarGrid;
 
     std::uint64_t step = 0;
     double time = 0.0;

@@ -94,6 +94,10 @@ Status MakeGaussianBlob(const GaussianBlobDesc& d, float ambientTemperature, std
     if (!FiniteVec(d.vorticity)) return Status::Invalid("gaussian-blob.vorticity is not finite");
     if (!(std::isfinite(d.radius) && d.radius > 0)) return Bad("gaussian-blob.radius", d.radius, "must be finite and > 0");
     if (!std::isfinite(d.temperatureExcess)) return Bad("gaussian-blob.temperature", d.temperatureExcess, "must be finite");
+    if (!(std::isfinite(d.densityExcess) && d.densityExcess > -1.0f))
+        return Bad("gaussian-blob.density", d.densityExcess, "relative excess must be finite and > -1");
+    if (d.densityExcess != 0.0f && d.temperatureExcess != 0.0f)
+        return Status::Invalid("gaussian-blob: give temperature or density, not both");
     if (!(d.count > 0 && d.count <= 50000000)) return Bad("gaussian-blob.count", d.count, "must be in [1, 5e7]");
     const double cut = 3.0 * d.radius;
     const double hs = std::cbrt(4.0 / 3.0 * kPi * cut * cut * cut / d.count);
@@ -110,7 +114,9 @@ Status MakeGaussianBlob(const GaussianBlobDesc& d, float ambientTemperature, std
                 v.position = d.center + Vec3{float(x), float(y), float(z)};
                 v.vorticity = d.vorticity * f;
                 v.radius = r;
-                v.temperature = ambientTemperature + d.temperatureExcess * f;
+                // rho = rho0 T0 / T (SPEC §6): a density excess rho'/rho0 = e f means T = T0 / (1 + e f).
+                v.temperature = d.densityExcess != 0.0f ? ambientTemperature / (1.0f + d.densityExcess * f)
+                                                        : ambientTemperature + d.temperatureExcess * f;
                 out->push_back(v);
             }
     return {};
@@ -142,6 +148,100 @@ Status MakeNoiseBox(const NoiseBoxDesc& d, std::vector<VortonDesc>* out) {
                       d.magnitude;
         v.radius = r;
         out->push_back(v);
+    }
+    return {};
+}
+
+Status MakeSheet(const SheetDesc& d, float ambientTemperature, std::vector<VortonDesc>* out) {
+    if (!FiniteVec(d.center)) return Status::Invalid("sheet.center is not finite");
+    if (!FiniteVec(d.normal) || Length(d.normal) <= 0) return Status::Invalid("sheet.normal must be finite and non-zero");
+    if (!FiniteVec(d.velocityJump)) return Status::Invalid("sheet.velocity_jump is not finite");
+    const Vec3 n = d.normal / Length(d.normal);
+    const Vec3 jump = d.velocityJump - n * Dot(d.velocityJump, n);  // tangential part
+    const float dU = Length(jump);
+    if (!(dU > 0)) return Status::Invalid("sheet.velocity_jump must have a non-zero component along the sheet");
+    if (!(std::isfinite(d.length) && d.length > 0)) return Bad("sheet.length", d.length, "must be finite and > 0");
+    if (!(std::isfinite(d.width) && d.width > 0)) return Bad("sheet.width", d.width, "must be finite and > 0");
+    if (!(std::isfinite(d.thickness) && d.thickness > 0)) return Bad("sheet.thickness", d.thickness, "must be finite and > 0");
+    if (!(std::isfinite(d.perturbation) && d.perturbation >= 0))
+        return Bad("sheet.perturbation", d.perturbation, "must be finite and >= 0");
+    if (!(std::isfinite(d.wavelength) && d.wavelength > 0)) return Bad("sheet.wavelength", d.wavelength, "must be finite and > 0");
+    if (!(d.count > 0 && d.count <= 50000000)) return Bad("sheet.count", d.count, "must be in [1, 5e7]");
+    const Vec3 eu = jump / dU, ew = Cross(n, eu);
+    // Lattice: layers across the thickness first (at least one), then a square in-plane spacing.
+    const double hs = std::cbrt(double(d.length) * d.width * d.thickness / d.count);
+    const int nt = std::max(1, int(std::lround(d.thickness / hs)));
+    const double h2 = std::sqrt(double(d.length) * d.width * nt / d.count);
+    const int nu = std::max(1, int(std::lround(d.length / h2))), nw = std::max(1, int(std::lround(d.width / h2)));
+    const double hu = double(d.length) / nu, hw = double(d.width) / nw, hn = double(d.thickness) / nt;
+    const float r = float(std::cbrt(3.0 * hu * hw * hn / (4.0 * kPi)));  // V = cell volume
+    // omega = n x dU / t: Sum omega V = n x dU * length * width (the sheet strength times its area).
+    const Vec3 omega = ew * float(dU / d.thickness);
+    for (int k = 0; k < nt; ++k)
+        for (int j = 0; j < nw; ++j)
+            for (int i = 0; i < nu; ++i) {
+                const double u = (i + 0.5) * hu - 0.5 * d.length, w = (j + 0.5) * hw - 0.5 * d.width;
+                const double h = (k + 0.5) * hn - 0.5 * d.thickness + d.perturbation * std::sin(2.0 * kPi * u / d.wavelength);
+                VortonDesc v;
+                v.position = d.center + eu * float(u) + ew * float(w) + n * float(h);
+                v.vorticity = omega;
+                v.radius = r;
+                v.temperature = ambientTemperature;
+                out->push_back(v);
+            }
+    return {};
+}
+
+Status MakeTube(const TubeDesc& d, float ambientTemperature, std::vector<VortonDesc>* out) {
+    if (!FiniteVec(d.center)) return Status::Invalid("tube.center is not finite");
+    if (!FiniteVec(d.axis) || Length(d.axis) <= 0) return Status::Invalid("tube.axis must be finite and non-zero");
+    if (!(std::isfinite(d.coreRadius) && d.coreRadius > 0)) return Bad("tube.core_radius", d.coreRadius, "must be finite and > 0");
+    if (!(std::isfinite(d.length) && d.length > 0)) return Bad("tube.length", d.length, "must be finite and > 0");
+    if (!std::isfinite(d.circulation)) return Bad("tube.circulation", d.circulation, "must be finite");
+    if (!(std::isfinite(d.perturbation) && d.perturbation >= 0))
+        return Bad("tube.perturbation", d.perturbation, "must be finite and >= 0");
+    if (!(std::isfinite(d.wavelength) && d.wavelength > 0)) return Bad("tube.wavelength", d.wavelength, "must be finite and > 0");
+    if (!(d.count > 0 && d.count <= 50000000)) return Bad("tube.count", d.count, "must be in [1, 5e7]");
+    const Vec3 axis = d.axis / Length(d.axis);
+    Vec3 e1, e2;
+    Frame(axis, &e1, &e2);
+    const bool gauss = d.profile == RingProfile::Gaussian;
+    const double cut = gauss ? 2.5 * d.coreRadius : d.coreRadius;  // as for rings
+    const double hs = std::cbrt(kPi * cut * cut * d.length / d.count);
+    const int ns = std::max(1, int(std::lround(d.length / hs)));
+    const double ha = double(d.length) / ns;
+    const int nc = int(std::ceil(cut / hs));
+    // One cross-section (in-plane lattice), normalised so that Sum omega hs^2 = Gamma exactly.
+    struct P {
+        double x, y, f;
+    };
+    std::vector<P> section;
+    double unit = 0;
+    for (int j = -nc; j < nc; ++j)
+        for (int i = -nc; i < nc; ++i) {
+            const double x = (i + 0.5) * hs, y = (j + 0.5) * hs, d2 = x * x + y * y;
+            if (d2 >= cut * cut) continue;
+            const double f = gauss ? std::exp(-d2 / (double(d.coreRadius) * d.coreRadius)) : 1.0;
+            section.push_back({x, y, f});
+            unit += f * hs * hs;
+        }
+    const double w0 = unit > 0 ? d.circulation / unit : 0.0;
+    const float r = float(std::cbrt(3.0 * hs * hs * ha / (4.0 * kPi)));
+    const double k = 2.0 * kPi / d.wavelength;
+    for (int s = 0; s < ns; ++s) {
+        const double a = (s + 0.5) * ha - 0.5 * d.length;
+        // Centre line c(a) = a axis + perturbation sin(k a) e1; vorticity along its tangent.
+        const double off = d.perturbation * std::sin(k * a), slope = d.perturbation * k * std::cos(k * a);
+        Vec3 t = axis + e1 * float(slope);
+        t = t / Length(t);
+        for (const P& p : section) {
+            VortonDesc v;
+            v.position = d.center + axis * float(a) + e1 * float(p.x + off) + e2 * float(p.y);
+            v.vorticity = t * float(w0 * p.f);
+            v.radius = r;
+            v.temperature = ambientTemperature;
+            out->push_back(v);
+        }
     }
     return {};
 }

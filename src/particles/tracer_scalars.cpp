@@ -1,0 +1,172 @@
+// SPDX-License-Identifier: MIT
+// Tracer scalars for rendering (SPEC §6: "tracers receive fuel/flame/smoke/temperature from grids").
+// Each vorton p carries a scalar s_p (temperature excess T_p - T0, fuel, flame, smoke = 1 - fuel - flame)
+// over its volume V_p = 4/3 pi r_p^3. Trilinear splat to the nodes n of a grid fitted around the vortons:
+//     W_n = Sum_p w_np V_p,   S_n = Sum_p w_np V_p s_p,   s_n = S_n / max(W_n, V_cell / 2)
+// i.e. the volume-weighted mean where the vortons fill at least half a cell's volume (so mass fractions
+// stay in [0, 1] and temperatures within the vortons' range) fading to ambient where they fill less (the
+// edge of a plume, fluid without vortons). The grid has about one cell per 8 vortons, so a cell is one to
+// two vorton spacings wide: on a finer grid the trilinear splat of a lattice aliases (nodes between
+// lattice points receive little volume), while for cells of 1..2 spacings the filled fraction of the
+// interior stays above 0.7 (the worst case, 1.5 spacings, is 0.89^3), safely above the one half that
+// switches to the mean. The tracers interpolate s_n trilinearly; outside the grid they see ambient
+// values. The splat runs over z-slabs in even/odd phases (SPEC §5 technique), so no two tasks write one
+// node and the bits do not depend on the thread count.
+#include "particles/tracer_scalars.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/parallel.h"
+#include "core/simulation_impl.h"
+
+namespace vorton::detail {
+
+namespace {
+
+constexpr float kFourThirdsPi = 4.18879020478639098f;
+
+enum Channel { kVolume = 0, kTemperature, kFuel, kFlame, kSmoke };
+
+// Splats `channels` per-vorton value arrays into the node arrays (zeroed here).
+void SplatChannels(TracerScalarGrid& g, const Vec3Array& pos, int channels) {
+    const UniformGrid& grid = g.grid;
+    const std::size_t np = pos.size();
+    for (int c = 0; c < channels; ++c) g.node[c].assign(grid.NodeCount(), 0.0f);
+    // Stable counting sort by the z-cell of each stencil (same arithmetic as UniformGrid::StencilAt).
+    const int slabs = std::max(1, grid.nodes[2] - 1);
+    g.slabStart.assign(std::size_t(slabs) + 1, 0);
+    g.order.resize(np);
+    g.slabOf.resize(np);
+    for (std::size_t p = 0; p < np; ++p) {
+        int k = 0;
+        if (!grid.Collapsed(2)) k = std::clamp(int(std::floor((pos.z[p] - grid.min.z) / grid.cell[2])), 0, slabs - 1);
+        g.slabOf[p] = k;
+        ++g.slabStart[std::size_t(k) + 1];
+    }
+    for (int s = 0; s < slabs; ++s) g.slabStart[std::size_t(s) + 1] += g.slabStart[std::size_t(s)];
+    {
+        std::vector<std::uint32_t> fill(g.slabStart.begin(), g.slabStart.end() - 1);
+        for (std::size_t p = 0; p < np; ++p) g.order[fill[std::size_t(g.slabOf[p])]++] = std::uint32_t(p);
+    }
+    // Slab s writes node layers s and s+1: the even slabs never share a layer, nor do the odd ones.
+    for (int phase = 0; phase < 2; ++phase) {
+        const std::size_t count = std::size_t((slabs - phase + 1) / 2);
+        ParallelChunks(count, 1, [&](std::size_t b, std::size_t e) {
+            for (std::size_t t = b; t < e; ++t) {
+                const std::size_t s = 2 * t + std::size_t(phase);
+                for (std::uint32_t o = g.slabStart[s]; o < g.slabStart[s + 1]; ++o) {
+                    const std::uint32_t p = g.order[o];
+                    if (g.values[kVolume][p] == 0.0f) continue;  // outlier outside the grid
+                    const Stencil st = grid.StencilAt(pos.get(p));
+                    for (int c = 0; c < channels; ++c) {
+                        const float v = g.values[c][p];
+                        for (int q = 0; q < 8; ++q) g.node[c][st.index[q]] += st.weight[q] * v;
+                    }
+                }
+            }
+        });
+    }
+}
+
+}  // namespace
+
+bool HasTracerScalars(const Settings& s) { return s.heat || s.combustion; }
+
+void AppendAmbientTracerScalars(Simulation::Impl& s, std::size_t count) {
+    if (s.settings.heat) s.tracerTemperature.resize(s.tracerTemperature.size() + count, s.settings.ambientTemperature);
+    if (s.settings.combustion) {
+        s.tracerFuel.resize(s.tracerFuel.size() + count, 0.0f);
+        s.tracerFlame.resize(s.tracerFlame.size() + count, 0.0f);
+        s.tracerSmoke.resize(s.tracerSmoke.size() + count, 0.0f);
+    }
+}
+
+void SampleTracerScalars(Simulation::Impl& s) {
+    const Settings& set = s.settings;
+    if (!HasTracerScalars(set)) return;
+    const bool heat = set.heat, comb = set.combustion;
+    const float t0 = set.ambientTemperature;
+    const std::size_t nt = s.tracerPos.size(), nv = s.pos.size();
+    if (heat) s.tracerTemperature.resize(nt);
+    if (comb) {
+        s.tracerFuel.resize(nt);
+        s.tracerFlame.resize(nt);
+        s.tracerSmoke.resize(nt);
+    }
+    if (nt == 0) return;
+    TracerScalarGrid& g = s.tracerScalarGrid;
+    const int channels = comb ? 5 : 2;
+
+    // Grid around the vortons (about one cell per 8 vortons, robust to outliers, margin of one radius). An
+    // axis on which the vortons have no extent gets one cell of two radii, so the blobs keep a volume.
+    bool haveGrid = nv > 0;
+    if (haveGrid) {
+        const float rmax = *std::max_element(s.radius.begin(), s.radius.end());
+        g.grid = FitGrid(s.pos, nullptr, std::max<std::size_t>(nv / 8, 1), rmax);
+        for (int a = 0; a < 3; ++a)
+            if (g.grid.Collapsed(a)) {
+                g.grid.min[a] -= rmax;
+                g.grid.cell[a] = 2.0f * rmax;
+                g.grid.nodes[a] = 2;
+            }
+        // Per-vorton splat values V * s (zero for vortons outside the fitted box: they are outliers).
+        for (int c = 0; c < channels; ++c) g.values[c].resize(nv);
+        ParallelChunks(nv, kParticleChunk, [&](std::size_t b, std::size_t e) {
+            for (std::size_t p = b; p < e; ++p) {
+                const float r = s.radius[p];
+                const float v = g.grid.Contains(s.pos.get(p)) ? kFourThirdsPi * r * r * r : 0.0f;
+                g.values[kVolume][p] = v;
+                g.values[kTemperature][p] = heat ? v * (s.temperature[p] - t0) : 0.0f;
+                if (comb) {
+                    g.values[kFuel][p] = v * s.fuel[p];
+                    g.values[kFlame][p] = v * s.flame[p];
+                    g.values[kSmoke][p] = v * std::max(0.0f, 1.0f - s.fuel[p] - s.flame[p]);
+                }
+            }
+        });
+        SplatChannels(g, s.pos, channels);
+        // s_n = S_n / max(W_n, V_cell / 2).
+        const float fullVolume = 0.5f * g.grid.cell[0] * g.grid.cell[1] * g.grid.cell[2];
+        ParallelChunks(g.grid.NodeCount(), 4096, [&](std::size_t b, std::size_t e) {
+            for (std::size_t n = b; n < e; ++n) {
+                const float inv = 1.0f / std::max(g.node[kVolume][n], fullVolume);
+                for (int c = 1; c < channels; ++c) g.node[c][n] *= inv;
+            }
+        });
+    }
+
+    // Interpolation at the tracers (ambient outside the grid).
+    ParallelChunks(nt, kParticleChunk, [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i) {
+            const Vec3 x = s.tracerPos.get(i);
+            float v[TracerScalarGrid::kMaxChannels] = {0, 0, 0, 0, 0};
+            if (haveGrid && g.grid.Contains(x)) {
+                const Stencil st = g.grid.StencilAt(x);
+                for (int c = 1; c < channels; ++c) {
+                    float r = 0.0f;
+                    for (int q = 0; q < 8; ++q) r += st.weight[q] * g.node[c][st.index[q]];
+                    v[c] = r;
+                }
+            }
+            if (heat) s.tracerTemperature[i] = t0 + v[kTemperature];
+            if (comb) {
+                s.tracerFuel[i] = v[kFuel];
+                s.tracerFlame[i] = v[kFlame];
+                s.tracerSmoke[i] = v[kSmoke];
+            }
+        }
+    });
+}
+
+}  // namespace vorton::detail
+
+namespace vorton {
+
+TracerScalarSpans Simulation::TracerScalars() const {
+    const Impl& s = *mImpl;
+    auto span = [](const std::vector<float>& v) { return Span<const float>(v.data(), v.size()); };
+    return {span(s.tracerTemperature), span(s.tracerFuel), span(s.tracerFlame), span(s.tracerSmoke)};
+}
+
+}  // namespace vorton

@@ -1,0 +1,36 @@
+// SPDX-License-Identifier: MIT
+// Tracer scalars for rendering (SPEC §6 last line): temperature, fuel, flame and smoke carried by the
+// vortons are splatted to a grid and interpolated at the tracers once per step. Exists only when the
+// scene has the channels (heat: temperature; combustion: fuel, flame, smoke).
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "grid/uniform_grid.h"
+#include "vorton/simulation.h"
+
+namespace vorton::detail {
+
+/// Scratch of the sampling: the grid fitted around the vortons and the node fields (kept across steps so
+/// that a step allocates nothing after warm-up).
+struct TracerScalarGrid {
+    static constexpr int kMaxChannels = 5;  ///< volume, temperature excess, fuel, flame, smoke.
+    UniformGrid grid;
+    std::vector<float> node[kMaxChannels];
+    std::vector<float> values[kMaxChannels];  ///< Per-vorton splat values (V * scalar).
+    std::vector<std::uint32_t> slabStart, order;
+    std::vector<int> slabOf;
+};
+
+/// True when the settings enable any tracer scalar channel.
+bool HasTracerScalars(const Settings& s);
+
+/// Appends ambient values (T0, no fuel/flame/smoke) for `count` new tracers to the existing channels.
+void AppendAmbientTracerScalars(Simulation::Impl& sim, std::size_t count);
+
+/// Splats the vorton scalars and samples them at every tracer; resizes the channels to the tracer count.
+/// A no-op when no channel exists. Deterministic for any thread count (even/odd z-slab splat).
+void SampleTracerScalars(Simulation::Impl& sim);
+
+}  // namespace vorton::detail

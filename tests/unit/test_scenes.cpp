@@ -1,0 +1,200 @@
+// SPDX-License-Identifier: MIT
+// Every built-in scene parses and runs without non-finite values; emitter and distribution keys are
+// validated with messages naming the JSON path (docs/scene-format.md).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <set>
+
+#include "scene.h"
+#include "test_util.h"
+
+using namespace vorton;
+
+namespace {
+
+bool AllFinite(Span<const float> s) {
+    return std::all_of(s.begin(), s.end(), [](float v) { return std::isfinite(v); });
+}
+bool AllFinite(const Vec3Span& s) { return AllFinite(s.x) && AllFinite(s.y) && AllFinite(s.z); }
+
+Status Parse(const std::string& text) {
+    io::Scene scene;
+    return io::ParseScene(text, "test.json", &scene);
+}
+
+const std::set<std::string> kIssueScenes = {"jet-ring",          "vortex-sheet", "vortex-tube", "crossed-tubes", "heavy-ball",
+                                             "light-under-heavy", "plume",        "candle",      "large-flame"};
+
+}  // namespace
+
+TEST(Scenes, TheIssueScenesExist) {
+    const std::vector<std::string> names = io::BuiltinScenes();
+    const std::set<std::string> have(names.begin(), names.end());
+    for (const std::string& n : kIssueScenes) EXPECT_TRUE(have.count(n)) << n;
+    EXPECT_TRUE(have.count("ring"));
+}
+
+TEST(Scenes, EveryBuiltinSceneParsesAndRuns) {
+    for (const std::string& name : io::BuiltinScenes()) {
+        SCOPED_TRACE(name);
+        io::Scene scene;
+        const Status st = io::LoadScene(name, &scene);
+        ASSERT_TRUE(st.ok()) << st.message;
+        EXPECT_EQ(scene.name, name);  // the file's "name" matches its built-in name
+        EXPECT_GT(scene.steps, 0);
+        Status cs;
+        auto sim = io::CreateSimulation(scene, -1, -1, &cs);
+        ASSERT_TRUE(sim) << cs.message;
+        // Emitter scenes start (nearly) empty: run long enough that the emitters have produced particles.
+        const int steps = scene.emitters.empty() ? 4 : 12;
+        for (int k = 0; k < steps; ++k) {
+            const StepStatus ss = sim->Step(scene.dt);
+            ASSERT_TRUE(ss.ok()) << "step " << k + 1 << ": " << ss.status.message;
+        }
+        EXPECT_TRUE(AllFinite(sim->VortonPositions()));
+        EXPECT_TRUE(AllFinite(sim->VortonVorticity()));
+        EXPECT_TRUE(AllFinite(sim->TracerPositions()));
+        EXPECT_TRUE(AllFinite(sim->TracerVelocities()));
+        EXPECT_GT(sim->VortonCount(), 0u);
+        EXPECT_GT(sim->TracerCount(), 0u);
+        // The issue-4 scenes stay within its budget (about 1000-4000 vortons, up to 50k tracers).
+        if (kIssueScenes.count(name)) {
+            EXPECT_LE(sim->VortonCount(), 4200u);
+            EXPECT_LE(sim->TracerCount(), 50000u);
+        }
+        const TracerScalarSpans ts = sim->TracerScalars();
+        EXPECT_EQ(ts.temperature.size(), scene.settings.heat ? sim->TracerCount() : 0u);
+        EXPECT_EQ(ts.smoke.size(), scene.settings.combustion ? sim->TracerCount() : 0u);
+        for (float t : ts.temperature) ASSERT_TRUE(std::isfinite(t) && t > 0) << t;
+        for (auto s : {ts.fuel, ts.flame, ts.smoke})
+            for (float v : s) ASSERT_TRUE(v >= 0.0f && v <= 1.0f + 1e-5f) << v;
+    }
+}
+
+TEST(Scenes, DistributionsOfTheNewScenes) {
+    // Sheet: Sum omega V = n x dU * length * width exactly (lattice of equal vortons).
+    SheetDesc sh;
+    sh.velocityJump = {2, 0, 0.5f};  // the normal part (0.5 along z) is dropped
+    sh.length = 3;
+    sh.width = 1;
+    sh.thickness = 0.1f;
+    sh.perturbation = 0.05f;
+    sh.count = 1500;
+    std::vector<VortonDesc> v;
+    ASSERT_TRUE(MakeSheet(sh, 300, &v).ok());
+    EXPECT_NEAR(double(v.size()), 1500.0, 150.0);  // count is approximate (lattice rounding), within 10 %
+    double sum[3] = {0, 0, 0};
+    for (const VortonDesc& d : v)
+        for (int a = 0; a < 3; ++a) sum[a] += d.vorticity[a] * 4.18879020 * double(d.radius) * d.radius * d.radius;
+    // n x dU = z x (2, 0, 0) = (0, 2, 0); times the area 3: 6 (float radii: 1e-5 relative).
+    EXPECT_NEAR(sum[1], 6.0, 6e-5);
+    EXPECT_NEAR(sum[0], 0.0, 1e-9);
+    EXPECT_NEAR(sum[2], 0.0, 1e-9);
+
+    // Tube: the circulation of the column is Gamma: Sum omega_axial V = Gamma * length.
+    TubeDesc t;
+    t.axis = {0, 1, 0};
+    t.length = 2;
+    t.circulation = 3;
+    t.count = 2000;
+    std::vector<VortonDesc> u;
+    ASSERT_TRUE(MakeTube(t, 300, &u).ok());
+    double ax = 0;
+    for (const VortonDesc& d : u) ax += d.vorticity.y * 4.18879020 * double(d.radius) * d.radius * d.radius;
+    EXPECT_NEAR(ax, 6.0, 6e-5);
+
+    // Density blob: rho = rho0 T0 / T, so a peak excess of +0.5 is T = 200 K at the centre.
+    GaussianBlobDesc b;
+    b.densityExcess = 0.5f;
+    b.count = 500;
+    std::vector<VortonDesc> w;
+    ASSERT_TRUE(MakeGaussianBlob(b, 300, &w).ok());
+    ASSERT_FALSE(w.empty());
+    for (const VortonDesc& d : w) {
+        const double f = std::exp(-double(Dot(d.position, d.position)) / (double(b.radius) * b.radius));
+        ASSERT_NEAR(d.temperature, 300.0 / (1.0 + 0.5 * f), 1e-3) << "f = " << f;  // float round-off only
+        ASSERT_GT(d.temperature, 200.0f);
+    }
+}
+
+TEST(Scenes, BadEmitterInputNamesTheJsonPath) {
+    struct Case {
+        const char* json;
+        const char* path;
+    };
+    const Case cases[] = {
+        {R"({"emitters": {"type": "tracer"}})", "$.emitters: expected a list"},
+        {R"({"emitters": [{"rate": 5}]})", "$.emitters[0].type: missing emitter type"},
+        {R"({"emitters": [{"type": "smoke"}]})", "$.emitters[0].type: unknown emitter type"},
+        {R"({"emitters": [{"type": "tracer"}, {"type": "tracer", "rate": -3}]})", "$.emitters[1].rate: value -3 out of range"},
+        {R"({"emitters": [{"type": "tracer", "max_age": "long"}]})", "$.emitters[0].max_age: expected a number"},
+        {R"({"emitters": [{"type": "tracer", "vorticity": [1, 0, 0]}]})", "$.emitters[0].vorticity: unknown key"},
+        {R"({"emitters": [{"type": "tracer", "min": [0, 0, 0], "max": [1, -1, 1]}]})", "$.emitters[0].max: must be >= min"},
+        {R"({"emitters": [{"type": "tracer", "shape": "cone"}]})", "$.emitters[0].shape: unknown shape"},
+        {R"({"emitters": [{"type": "tracer", "shape": "ring", "ring_radius": 0.5, "ring_width": 1.0}]})",
+         "$.emitters[0].ring_width: must be < 2 ring_radius"},
+        {R"({"emitters": [{"type": "tracer", "shape": "box", "ring_radius": 0.5}]})", "$.emitters[0].ring_radius: unknown key"},
+        {R"({"emitters": [{"type": "tracer", "velocity_spread": [0, -1, 0]}]})", "$.emitters[0].velocity_spread[1]: a spread must be >= 0"},
+        {R"({"emitters": [{"type": "tracer", "duty": 0}]})", "$.emitters[0].duty: must be > 0"},
+        {R"({"emitters": [{"type": "vorton", "radius": 0}]})", "$.emitters[0].radius: value 0 out of range"},
+        {R"({"emitters": [{"type": "vorton", "fuel": 0.9, "fuel_spread": 0.2}]})", "$.emitters[0].fuel_spread: fuel +- fuel_spread"},
+        {R"({"emitters": [{"type": "vorton", "fuel": 0.7, "flame": 0.4}]})", "$.emitters[0].flame_spread: flame - flame_spread"},
+        {R"({"emitters": [{"type": "vorton", "temperature": 100, "temperature_spread": 100}]})",
+         "$.emitters[0].temperature_spread: must be < temperature"},
+        {R"({"emitters": [{"type": "vorton", "vorticity": [1, "x", 0]}]})", "$.emitters[0].vorticity[1]: expected a finite number"},
+        {R"({"vortons": [{"type": "gaussian-blob", "density": 0.2, "temperature": 10}]})",
+         "$.vortons[0].density: give temperature or density"},
+        {R"({"vortons": [{"type": "gaussian-blob", "density": -1}]})", "$.vortons[0].density: value -1 out of range"},
+        {R"({"vortons": [{"type": "sheet", "normal": [0, 0, 1], "velocity_jump": [0, 0, 2]}]})",
+         "$.vortons[0].velocity_jump: must have a non-zero component"},
+        {R"({"vortons": [{"type": "sheet", "thickness": 0}]})", "$.vortons[0].thickness: value 0 out of range"},
+        {R"({"vortons": [{"type": "tube", "axis": [0, 0, 0]}]})", "$.vortons[0].axis: must be non-zero"},
+        {R"({"vortons": [{"type": "tube", "profile": "hollow"}]})", "$.vortons[0].profile: unknown profile"},
+        {R"({"vortons": [{"type": "tube", "count": 0}]})", "$.vortons[0].count: value 0 out of range"},
+    };
+    for (const Case& c : cases) {
+        const Status st = Parse(c.json);
+        EXPECT_EQ(st.code, StatusCode::InvalidArgument) << c.json;
+        EXPECT_NE(st.message.find(std::string("test.json: ") + c.path), std::string::npos)
+            << c.json << "\n  expected: " << c.path << "\n  got: " << st.message;
+    }
+    // A good emitter list parses into descriptions, seeds defaulting to the list index + 1.
+    io::Scene scene;
+    const Status ok = io::ParseScene(
+        R"({"emitters": [{"type": "tracer", "rate": 12.5}, {"type": "vorton", "shape": "ring", "ring_radius": 0.3,
+            "vorticity": [5, 0, 0], "max_age": 2, "period": 1, "duty": 0.5, "seed": 7}]})",
+        "good.json", &scene);
+    ASSERT_TRUE(ok.ok()) << ok.message;
+    ASSERT_EQ(scene.emitters.size(), 2u);
+    EXPECT_EQ(scene.emitters[0].type, EmitterType::Tracer);
+    EXPECT_EQ(scene.emitters[0].rate, 12.5f);
+    EXPECT_EQ(scene.emitters[0].seed, 1u);
+    EXPECT_EQ(scene.emitters[1].shape, EmitterShape::Ring);
+    EXPECT_EQ(scene.emitters[1].seed, 7u);
+    EXPECT_EQ(scene.emitters[1].temperature, 300.0f);  // default: ambient
+    EXPECT_EQ(scene.emitters[1].maxAge, 2.0f);
+}
+
+TEST(Scenes, CliRunsAnEmitterScene) {
+    const std::string stats = "/tmp/vorton_test_scenes_" + std::to_string(::getpid()) + ".jsonl";
+    const test::CliResult r = test::RunCli("--scene candle --steps 6 --no-render --quiet --hash --stats " + stats);
+    if (r.exitCode == -1) GTEST_SKIP() << "vorton-demo not built";
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    std::ifstream f(stats);
+    std::string line, last;
+    int lines = 0;
+    while (std::getline(f, line)) {
+        last = line;
+        ++lines;
+    }
+    std::remove(stats.c_str());
+    EXPECT_EQ(lines, 6);
+    // 200 vortons/s and 5000 tracers/s for 6 steps of 1/30 s: 40 and 1000 (carry-over exact; the scene's
+    // dt 0.033333335 rounds to the float just above 1/30, so the running carry reaches 40 + 2e-6).
+    EXPECT_NE(last.find("\"vortons\":40,"), std::string::npos) << last;
+    EXPECT_NE(last.find("\"tracers\":1000,"), std::string::npos) << last;
+}
