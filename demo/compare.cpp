@@ -118,6 +118,7 @@ void DrawJerkStrip(render::Image& img, const std::vector<float>& series, double 
     }
     char text[96];
     std::snprintf(text, sizeof text, "rms jerk per step, 0..%g m/s^3", fullScale);
+    if (render::TextWidth(text, scale) > w - 6 * scale) std::snprintf(text, sizeof text, "jerk 0..%g", fullScale);
     render::DrawText(img, x0 + 3 * scale, y0 + 2 * scale, text, {200, 200, 210, 255}, scale);
 }
 
@@ -199,11 +200,21 @@ int RunCompare(const Options& o) {
         runs[i].renderer = std::make_unique<render::SceneRenderer>(*ctx, paths);
     }
 
-    const Box unused;  // PushHistory ignores the bounds.
     Progress progress(scene.steps * int(runs.size()), o.quiet);
     int done = 0;
     for (CompareRun& r : runs) {
-        r.renderer->PushHistory(MakeFrameInput(*r.sim, unused));
+        // Vorton path lines only: the tracked vortons (by identity, see PathSubset), no tracers.
+        PathSubset subset(paths.vortonTracked);
+        auto track = [&] {
+            subset.Update(r.sim->VortonPositions(), r.sim->VortonAges(), r.sim->Time());
+            render::FrameInput h;
+            h.vortonCount = subset.Slots();
+            h.vx = subset.X().data();
+            h.vy = subset.Y().data();
+            h.vz = subset.Z().data();
+            r.renderer->PushHistory(h);
+        };
+        track();
         for (int k = 0; k < scene.steps; ++k) {
             const StepStatus ss = r.sim->Step(scene.dt);
             if (!ss.ok()) {
@@ -212,7 +223,7 @@ int RunCompare(const Options& o) {
                 return fail(r.setting.label + ": step " + std::to_string(k + 1) + ": " + ss.status.message,
                             ss.status.code == StatusCode::NonFinite ? 3 : 2);
             }
-            r.renderer->PushHistory(MakeFrameInput(*r.sim, unused));
+            track();
             const Diagnostics d = r.sim->ComputeDiagnostics();
             r.jerk.push_back(d.jerkValid ? float(d.jerkRms) : std::nanf(""));
             // The label's number averages the steps whose path lines are drawn.
@@ -257,10 +268,13 @@ int RunCompare(const Options& o) {
     std::vector<render::Image> panels;
     for (CompareRun& r : runs) {
         char jerk[96] = "";
-        if (r.jerkCount > 0)
-            std::snprintf(jerk, sizeof jerk, "\nrms jerk %.3g m/s^3 (last %d steps)", r.jerkSum / r.jerkCount,
+        if (r.jerkCount > 0) {
+            std::snprintf(jerk, sizeof jerk, "rms jerk %.3g m/s^3 (last %d steps)", r.jerkSum / r.jerkCount,
                           r.jerkCount);
-        opt.overlayText = r.setting.label + jerk;
+            if (render::TextWidth(jerk, opt.textScale) > o.width - 8 * opt.textScale)
+                std::snprintf(jerk, sizeof jerk, "rms jerk %.3g", r.jerkSum / r.jerkCount);
+        }
+        opt.overlayText = r.setting.label + (jerk[0] ? "\n" : "") + jerk;
         // Only the tracked vortons as points: they mark the heads of the path lines.
         render::FrameInput in = MakeFrameInput(*r.sim, box);
         const render::PathLines& pl = r.renderer->VortonPaths();

@@ -9,6 +9,13 @@
 #include <system_error>
 #include <unistd.h>
 
+// Rigid bodies (vorton/body.h) are drawn and framed once the library has them.
+#if __has_include("vorton/body.h")
+#define VORTON_DEMO_HAVE_BODIES 1
+#else
+#define VORTON_DEMO_HAVE_BODIES 0
+#endif
+
 namespace vorton::demo {
 
 namespace fs = std::filesystem;
@@ -59,6 +66,11 @@ Box RobustBounds(std::vector<float> (&v)[3]) {
 Box ParticleBounds(const Simulation& sim, bool includeTracers) {
     const Vec3Span vp = sim.VortonPositions();
     const Vec3Span tp = includeTracers ? sim.TracerPositions() : Vec3Span{};
+#if VORTON_DEMO_HAVE_BODIES
+    const Span<const BodyInfo> bodies = sim.Bodies();
+#else
+    const std::vector<int> bodies;
+#endif
     std::vector<float> v[3];
     for (int a = 0; a < 3; ++a) {
         const Span<const float>& ca = a == 0 ? vp.x : a == 1 ? vp.y : vp.z;
@@ -69,7 +81,30 @@ Box ParticleBounds(const Simulation& sim, bool includeTracers) {
         for (float f : ta)
             if (std::isfinite(f)) v[a].push_back(f);
     }
-    return RobustBounds(v);
+    if (v[0].empty() && v[1].empty() && v[2].empty() && bodies.empty()) {
+        Box b;
+        b.empty = true;
+        return b;
+    }
+    Box box = RobustBounds(v);
+#if VORTON_DEMO_HAVE_BODIES
+    // Bodies are always in view (a few points would not move a quantile): their bounding spheres.
+    for (const BodyInfo& b : bodies) {
+        const BodyDesc& d = b.desc;
+        const float r = d.shape == BodyShape::Sphere ? d.radius : Length(d.halfExtents);
+        const float c[3] = {d.position.x, d.position.y, d.position.z};
+        for (int a = 0; a < 3; ++a) {
+            if (!std::isfinite(c[a]) || !std::isfinite(r)) continue;
+            if (v[a].empty()) {  // Only bodies so far.
+                box.min[a] = c[a] - r;
+                box.max[a] = c[a] + r;
+            }
+            box.min[a] = std::min(box.min[a], c[a] - 1.5f * r);
+            box.max[a] = std::max(box.max[a], c[a] + 1.5f * r);
+        }
+    }
+#endif
+    return box;
 }
 
 void ViewBounds::Reset(const Box& initial) {
@@ -78,12 +113,113 @@ void ViewBounds::Reset(const Box& initial) {
 }
 
 void ViewBounds::Update(const Box& p) {
+    if (p.empty) return;
+    if (mCurrent.empty) {  // Emitter scenes start empty: frame what appears first.
+        Reset(p);
+        return;
+    }
     for (int a = 0; a < 3; ++a) {
         mTarget.min[a] = std::min(mTarget.min[a], p.min[a]);
         mTarget.max[a] = std::max(mTarget.max[a], p.max[a]);
         mCurrent.min[a] += kEase * (mTarget.min[a] - mCurrent.min[a]);
         mCurrent.max[a] += kEase * (mTarget.max[a] - mCurrent.max[a]);
     }
+}
+
+void PathSubset::Update(const Vec3Span& pos, const Span<const float>& ages, double time) {
+    const int n = int(pos.size());
+    const int slots = int(mSlot.size());
+    mFresh.assign(mSlot.size(), 0);
+    std::vector<int> map;  // Previous index -> index now, -1 = died.
+    const int prevN = int(mPrevPos[0].size());
+    int survivors = 0;     // Particles now that existed before; the rest are newborns.
+    const bool first = !mStarted;
+    const bool haveAges =
+        ages.size() == pos.size() && n > 0 && (first || mPrevAge.size() == mPrevPos[0].size());
+    mStarted = true;
+    if (first) {
+    } else if (!haveAges) {
+        // No ages, no emitter: nothing dies and indices are stable. A smaller set means someone removed
+        // particles: start over. A larger set appends newborns.
+        if (n >= prevN) {
+            map.resize(std::size_t(prevN));
+            for (int i = 0; i < prevN; ++i) map[std::size_t(i)] = i;
+            survivors = prevN;
+        } else {
+            std::fill(mSlot.begin(), mSlot.end(), -1);
+        }
+    } else {
+        // Align: survivors keep their order and are one step older (ages grow by the step), so walk both
+        // lists; an old particle with no partner here died. Within a batch of equal age the position
+        // decides (a survivor moved by one step, a dead neighbour was elsewhere); when no position in the
+        // batch fits (a body pushed the particle) the first of equal age is taken.
+        const float dt = float(time - mPrevTime);
+        const float ageTol = 0.25f * std::max(dt, 1e-6f);
+        auto sameAge = [&](int i, int j) { return std::fabs(ages[std::size_t(j)] - (mPrevAge[std::size_t(i)] + dt)) <= ageTol; };
+        auto moved2 = [&](int i, int j) {
+            float d2 = 0.0f;
+            const float now[3] = {pos.x[std::size_t(j)], pos.y[std::size_t(j)], pos.z[std::size_t(j)]};
+            for (int a = 0; a < 3; ++a) {
+                const float d = now[a] - mPrevPos[a][std::size_t(i)];
+                d2 += d * d;
+            }
+            return d2;
+        };
+        map.assign(std::size_t(prevN), -1);
+        int j = 0;
+        for (int i = 0; i < prevN && j < n;) {
+            if (!sameAge(i, j)) {
+                ++i;  // i died (j is younger: a later survivor or a newborn).
+                continue;
+            }
+            // Among the run i..k of the same age as j, the closest previous position is j's particle
+            // (usually i itself: it is closer than its neighbour, and the scan stops there).
+            int best = i;
+            float bestD = moved2(i, j);
+            if (i + 1 < prevN && sameAge(i + 1, j) && moved2(i + 1, j) < bestD) {
+                for (int k = i + 1; k < prevN && sameAge(k, j) && k < i + 64; ++k) {
+                    const float d = moved2(k, j);
+                    if (d < bestD) best = k, bestD = d;
+                }
+            }
+            map[std::size_t(best)] = j;  // i..best-1 died.
+            i = best + 1;
+            ++j;
+        }
+        survivors = j;
+    }
+    for (int& idx : mSlot) idx = idx >= 0 && idx < int(map.size()) ? map[std::size_t(idx)] : -1;
+    // Refill free slots from the newborns (all particles at the start), spread evenly over them.
+    const int newborn = n - survivors;
+    int freeSlots = 0;
+    for (int idx : mSlot) freeSlots += idx < 0;
+    // At the start every slot is filled (stride over all particles); later, with emitters, a few per step.
+    const int budget = first || !haveAges ? slots : std::max(1, slots / 32);
+    const int take = std::min({freeSlots, newborn, budget});
+    if (take > 0) {
+        // Slot order follows particle order, so the stride pattern of a plain scene is s * stride.
+        const double stride = double(newborn) / double(take);
+        int t = 0;
+        for (int s = 0; s < slots && t < take; ++s) {
+            if (mSlot[std::size_t(s)] >= 0) continue;
+            mSlot[std::size_t(s)] = survivors + int(double(t) * stride);
+            mFresh[std::size_t(s)] = !first;  // Absent for a frame: a line never joins two particles.
+            ++t;
+        }
+    }
+    for (int a = 0; a < 3; ++a) mXyz[a].assign(mSlot.size(), std::nanf(""));
+    for (int s = 0; s < slots; ++s) {
+        const int idx = Index(s);
+        if (idx < 0) continue;
+        mXyz[0][std::size_t(s)] = pos.x[std::size_t(idx)];
+        mXyz[1][std::size_t(s)] = pos.y[std::size_t(idx)];
+        mXyz[2][std::size_t(s)] = pos.z[std::size_t(idx)];
+    }
+    mPrevAge.assign(ages.begin(), ages.end());
+    mPrevPos[0].assign(pos.x.begin(), pos.x.end());
+    mPrevPos[1].assign(pos.y.begin(), pos.y.end());
+    mPrevPos[2].assign(pos.z.begin(), pos.z.end());
+    mPrevTime = time;
 }
 
 render::FrameInput MakeFrameInput(const Simulation& sim, const Box& bounds) {
@@ -98,26 +234,35 @@ render::FrameInput MakeFrameInput(const Simulation& sim, const Box& bounds) {
     in.tx = tp.x.data();
     in.ty = tp.y.data();
     in.tz = tp.z.data();
+    // Tracer scalars exist only with heat / combustion; an empty span leaves the pointer null.
+    const TracerScalarSpans ts = sim.TracerScalars();
+    auto scalar = [&](const Span<const float>& sp) { return sp.size() == tp.size() && !sp.empty() ? sp.data() : nullptr; };
+    in.temperature = scalar(ts.temperature);
+    in.fuel = scalar(ts.fuel);
+    in.flame = scalar(ts.flame);
+    in.smoke = scalar(ts.smoke);
+#if VORTON_DEMO_HAVE_BODIES
+    for (const BodyInfo& b : sim.Bodies()) {
+        const BodyDesc& d = b.desc;
+        render::Body rb;
+        rb.shape = d.shape == BodyShape::Sphere ? render::kBodySphere : render::kBodyBox;
+        rb.center[0] = d.position.x;
+        rb.center[1] = d.position.y;
+        rb.center[2] = d.position.z;
+        rb.radius = d.radius;
+        rb.halfExtents[0] = d.halfExtents.x;
+        rb.halfExtents[1] = d.halfExtents.y;
+        rb.halfExtents[2] = d.halfExtents.z;
+        rb.orientation[0] = d.orientation.w;
+        rb.orientation[1] = d.orientation.x;
+        rb.orientation[2] = d.orientation.y;
+        rb.orientation[3] = d.orientation.z;
+        in.bodies.push_back(rb);
+    }
+#endif
     std::copy(bounds.min, bounds.min + 3, in.boundsMin);
     std::copy(bounds.max, bounds.max + 3, in.boundsMax);
     return in;
-}
-
-void StrongVortons(const Simulation& sim, std::vector<float>* x, std::vector<float>* y, std::vector<float>* z) {
-    const Vec3Span p = sim.VortonPositions(), w = sim.VortonVorticity();
-    std::vector<float> mag(w.size());
-    for (std::size_t i = 0; i < w.size(); ++i) mag[i] = Length(w[i]);
-    if (mag.empty()) return;
-    std::vector<float> sorted = mag;
-    const std::size_t k = std::min(sorted.size() - 1, std::size_t(double(sorted.size()) * 0.995));
-    std::nth_element(sorted.begin(), sorted.begin() + long(k), sorted.end());
-    const float threshold = kStrongVorticity * sorted[k];
-    for (std::size_t i = 0; i < mag.size(); ++i) {
-        if (!(mag[i] >= threshold)) continue;
-        x->push_back(p.x[i]);
-        y->push_back(p.y[i]);
-        z->push_back(p.z[i]);
-    }
 }
 
 std::string FrameName(int index) {
@@ -203,11 +348,12 @@ std::unique_ptr<FrameRecorder> FrameRecorder::Create(const Config& config, Statu
         *status = {StatusCode::IoError, "cannot create the OSMesa rendering context: " + err};
         return nullptr;
     }
-    std::unique_ptr<FrameRecorder> r(new FrameRecorder);
+    const int slots = std::max(1, config.pathlines);
+    std::unique_ptr<FrameRecorder> r(new FrameRecorder(slots));
     r->mConfig = config;
     render::PathLineConfig paths;
-    paths.vortonTracked = std::max(1, config.pathlines);
-    paths.tracerTracked = std::max(1, config.pathlines);
+    paths.vortonTracked = slots;  // The renderer's stride is then 1: PathSubset picks the particles.
+    paths.tracerTracked = slots;
     paths.length = std::max(2, config.pathLength);
     r->mRenderer = std::make_unique<render::SceneRenderer>(*ctx, paths);
     r->mContext = std::move(ctx);
@@ -219,6 +365,10 @@ std::unique_ptr<FrameRecorder> FrameRecorder::Create(const Config& config, Statu
     o.drawVortons = false;
     o.tracerPointSize = config.width * config.height >= 960 * 720 ? 2.0f : 1.0f;
     o.tracerAlpha = 0.8f;
+    // Fire palette: temperature from ambient (no glow) to ambient + kHotRange (full glow).
+    constexpr float kHotRange = 900.0f;
+    o.temperatureMin = config.ambientTemperature;
+    o.temperatureMax = config.ambientTemperature + kHotRange;
     return r;
 }
 
@@ -226,34 +376,67 @@ Status FrameRecorder::Begin(const Simulation& sim, FrameDir& dir) {
     mView.Reset(ParticleBounds(sim, true));
     mFrame = 0;
     mRenderer->ResetHistory();
+    Track(sim);
     return RenderAndWrite(sim, 0, dir);
 }
 
 Status FrameRecorder::AfterStep(const Simulation& sim, int stepsDone, FrameDir& dir) {
     mView.Update(ParticleBounds(sim, true));
-    if (stepsDone % mConfig.every != 0) {
-        mRenderer->PushHistory(MakeFrameInput(sim, mView.Current()));
-        return {};
-    }
+    Track(sim);  // Path lines sample every step, frames are rendered every `every` steps.
+    if (stepsDone % mConfig.every != 0) return {};
     return RenderAndWrite(sim, stepsDone, dir);
+}
+
+void FrameRecorder::Track(const Simulation& sim) {
+    mVortonSlots.Update(sim.VortonPositions(), sim.VortonAges(), sim.Time());
+    mTracerSlots.Update(sim.TracerPositions(), sim.TracerAges(), sim.Time());
+    render::FrameInput h;
+    h.vortonCount = mVortonSlots.Slots();
+    h.vx = mVortonSlots.X().data();
+    h.vy = mVortonSlots.Y().data();
+    h.vz = mVortonSlots.Z().data();
+    h.tracerCount = mTracerSlots.Slots();
+    h.tx = mTracerSlots.X().data();
+    h.ty = mTracerSlots.Y().data();
+    h.tz = mTracerSlots.Z().data();
+    mRenderer->PushHistory(h);
+}
+
+void FrameRecorder::PermuteTracers(render::FrameInput* in) {
+    // The renderer colours tracer path line s like tracer s of the frame, so with the fire palette the
+    // tracked tracers go first, in slot order (NaN, i.e. not drawn, for an empty slot), then the rest.
+    const float* src[7] = {in->tx, in->ty, in->tz, in->smoke, in->flame, in->fuel, in->temperature};
+    const int n = in->tracerCount, slots = mTracerSlots.Slots();
+    std::vector<std::uint8_t> tracked(std::size_t(std::max(0, n)), 0);
+    for (auto& v : mPerm) v.clear();
+    for (int s = 0; s < slots; ++s) {
+        const int idx = mTracerSlots.Index(s);
+        if (idx >= 0 && idx < n) tracked[std::size_t(idx)] = 1;
+        for (int c = 0; c < 7; ++c)
+            if (src[c]) mPerm[c].push_back(idx >= 0 && idx < n ? src[c][idx] : (c < 3 ? std::nanf("") : 0.0f));
+    }
+    for (int i = 0; i < n; ++i)
+        if (!tracked[std::size_t(i)])
+            for (int c = 0; c < 7; ++c)
+                if (src[c]) mPerm[c].push_back(src[c][i]);
+    const float** dst[7] = {&in->tx, &in->ty, &in->tz, &in->smoke, &in->flame, &in->fuel, &in->temperature};
+    for (int c = 0; c < 7; ++c)
+        if (src[c]) *dst[c] = mPerm[c].data();
+    in->tracerCount = int(mPerm[0].size());
 }
 
 Status FrameRecorder::RenderAndWrite(const Simulation& sim, int stepsDone, FrameDir& dir) {
     render::FrameInput in = MakeFrameInput(sim, mView.Current());
-    mRenderer->PushHistory(in);  // Path lines follow every vorton by index...
-    for (auto& v : mStrong) v.clear();
-    StrongVortons(sim, &mStrong[0], &mStrong[1], &mStrong[2]);  // ...points only the strong ones.
-    in.vortonCount = int(mStrong[0].size());
-    in.vx = mStrong[0].data();
-    in.vy = mStrong[1].data();
-    in.vz = mStrong[2].data();
+    if (in.smoke || in.flame || in.fuel || in.temperature) PermuteTracers(&in);
     const render::Camera base = render::FrameBounds(in.boundsMin, in.boundsMax);
     const render::Camera cam = render::CameraForFrame(
         base, mConfig.orbit ? render::CameraMode::Orbit : render::CameraMode::Fixed, mFrame, kOrbitDegPerFrame);
     char text[160];
-    std::snprintf(text, sizeof text, "%s  step %d/%d  t=%.2f s", mConfig.caption.c_str(), stepsDone,
-                  mConfig.totalSteps, sim.Time());
-    mOptions.overlayText = text;
+    std::snprintf(text, sizeof text, "step %d/%d  t=%.2f s", stepsDone, mConfig.totalSteps, sim.Time());
+    // The caption goes first when it fits the frame's width.
+    const std::string full = mConfig.caption + "  " + text;
+    const int room = mConfig.width - 8 * mOptions.textScale;
+    mOptions.overlayText = render::TextWidth(full, mOptions.textScale) <= room ? full : std::string(text);
     const render::Image img = mRenderer->Render(in, cam, mOptions);
     if (img.empty()) return {StatusCode::IoError, "rendering frame " + std::to_string(mFrame) + " failed: " +
                                                       mRenderer->LastError()};

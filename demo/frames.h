@@ -5,6 +5,8 @@
 // checked before anything is simulated; PNGs written atomically as DIR/frame_00000.png).
 #pragma once
 
+#include <algorithm>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -18,17 +20,20 @@ namespace vorton::demo {
 struct Box {
     float min[3] = {-1.0f, -1.0f, -1.0f};
     float max[3] = {1.0f, 1.0f, 1.0f};
+    bool empty = false;  ///< Nothing to frame yet (an emitter scene before its first step).
 };
 
 /// Robust extent of the particles: per axis the 0.2 % and 99.8 % quantiles over vortons and tracers
 /// (so a few particles flung far away do not zoom the camera out), padded by 5 % of the largest
-/// extent, with every side at least 10 % of the largest extent (flat scenes stay visible).
-/// `includeTracers` = false uses the vortons only. Deterministic: quantiles are order statistics.
+/// extent, with every side at least 10 % of the largest extent (flat scenes stay visible), then grown
+/// to hold every body with a margin. `includeTracers` = false uses the vortons (and bodies) only.
+/// Deterministic: quantiles are order statistics. Box::empty when there is nothing at all.
 Box ParticleBounds(const Simulation& sim, bool includeTracers);
 /// The same rule for arbitrary points given per axis (the vectors are reordered).
 Box RobustBounds(std::vector<float> (&coords)[3]);
 
-/// The box the camera frames. Starts at the scene's initial bounds; each Update() grows a target box
+/// The box the camera frames. Starts at the scene's initial bounds (or, for a scene that starts empty,
+/// at the first non-empty bounds); each Update() grows a target box
 /// to cover the particles' current robust bounds (it never shrinks, so the view does not jitter), and
 /// the framed box eases towards the target by a fixed fraction per step. A pure function of the
 /// sequence of states, hence deterministic for any thread count.
@@ -42,16 +47,40 @@ private:
     Box mTarget, mCurrent;
 };
 
+/// Which particles get a path line, followed through emission and kill-by-age. The renderer's own
+/// subset picks particle indices, but emitter scenes compact their arrays stably when particles die,
+/// so an index names a different particle after a death and its line would jump across the scene.
+/// This class keeps `slots` particles by identity instead: without ages (no emitter) indices never
+/// change and slot s follows particle s * stride; with ages, consecutive states are aligned (survivors
+/// keep their order and are one step older, newborns are appended), positions break ties inside a batch
+/// of the same age, a slot whose particle died is refilled from newborns (at most slots/32 per step, so
+/// the tracked ages stay spread), and the refilled slot is absent for one frame so no line joins two
+/// particles. Deterministic: integer bookkeeping and exact comparisons on the state.
+class PathSubset {
+public:
+    explicit PathSubset(int slots) : mSlot(std::size_t(std::max(1, slots)), -1) {}
+    /// Call once at the start and after every step. `time` is Simulation::Time().
+    void Update(const Vec3Span& pos, const Span<const float>& ages, double time);
+    int Slots() const { return int(mSlot.size()); }
+    /// Index of the slot's particle now, or -1 (no particle, or refilled this step: absent).
+    int Index(int slot) const { return mFresh[std::size_t(slot)] ? -1 : mSlot[std::size_t(slot)]; }
+    /// Gathered positions, NaN where Index() is -1: push these to the renderer's history.
+    const std::vector<float>& X() const { return mXyz[0]; }
+    const std::vector<float>& Y() const { return mXyz[1]; }
+    const std::vector<float>& Z() const { return mXyz[2]; }
+
+private:
+    std::vector<int> mSlot;
+    std::vector<std::uint8_t> mFresh;
+    std::vector<float> mXyz[3];
+    std::vector<float> mPrevAge, mPrevPos[3];
+    double mPrevTime = 0.0;
+    bool mStarted = false;
+};
+
 /// Borrows the simulation's spans for one frame (valid until the next Step). Tracer scalars and
 /// bodies are filled in when the simulation provides them.
 render::FrameInput MakeFrameInput(const Simulation& sim, const Box& bounds);
-
-/// Positions (SoA, appended to x/y/z) of the vortons worth drawing as points: |omega| at least
-/// kStrongVorticity of the 99.5 % quantile of |omega|. Scenes are seeded on lattices whose outer
-/// vortons carry almost nothing (a Gaussian ring is cut at 2.5 core radii), and drawing those as
-/// points hides the vortex core; they still show through path lines and tracers.
-void StrongVortons(const Simulation& sim, std::vector<float>* x, std::vector<float>* y, std::vector<float>* z);
-constexpr float kStrongVorticity = 0.3f;
 
 /// The frames directory: created with its parents and probed (a file is created and removed) before
 /// anything is simulated, so an unwritable path fails early and leaves nothing behind.
@@ -90,6 +119,7 @@ public:
         int pathLength = 32;    ///< Steps of history per path line.
         bool orbit = true;      ///< Camera orbits (0.5 degree per frame) or stays fixed.
         int totalSteps = 0;     ///< For the overlay ("step 12/300").
+        float ambientTemperature = 300.0f;  ///< K: the cold end of the fire palette.
         std::string caption;    ///< Left part of the overlay, e.g. "ring  tree-grid".
     };
     /// Nullptr + *status on failure (no OSMesa context).
@@ -101,7 +131,9 @@ public:
     Status AfterStep(const Simulation& sim, int stepsDone, FrameDir& dir);
 
 private:
-    FrameRecorder() = default;
+    explicit FrameRecorder(int slots) : mVortonSlots(slots), mTracerSlots(slots) {}
+    void Track(const Simulation& sim);
+    void PermuteTracers(render::FrameInput* in);
     Status RenderAndWrite(const Simulation& sim, int stepsDone, FrameDir& dir);
 
     Config mConfig;
@@ -109,7 +141,8 @@ private:
     std::unique_ptr<render::SceneRenderer> mRenderer;
     render::RenderOptions mOptions;
     ViewBounds mView;
-    std::vector<float> mStrong[3];
+    PathSubset mVortonSlots, mTracerSlots;
+    std::vector<float> mPerm[7];  // Reordered tracer arrays (PermuteTracers).
     int mFrame = 0;
 };
 

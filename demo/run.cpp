@@ -82,6 +82,7 @@ int Run(const Options& o) {
         cfg.pathLength = o.pathLength;
         cfg.orbit = o.camera != "fixed";
         cfg.totalSteps = scene.steps;
+        cfg.ambientTemperature = sim->GetSettings().ambientTemperature;
         cfg.caption = scene.name + "  " + MethodCaption(sim->GetSettings());
         recorder = FrameRecorder::Create(cfg, &st);
         if (recorder) st = recorder->Begin(*sim, frames);
