@@ -16,6 +16,7 @@ std::string Num(double v) {
 }
 
 std::string Arr(const double (&v)[3]) { return "[" + Num(v[0]) + "," + Num(v[1]) + "," + Num(v[2]) + "]"; }
+std::string Arr(Vec3 v) { return "[" + Num(v.x) + "," + Num(v.y) + "," + Num(v.z) + "]"; }
 
 }  // namespace
 
@@ -34,7 +35,21 @@ std::string StatsLine(const Simulation& sim, const StepStatus& status, double ms
       << ",\"ms_step\":" << Num(msStep) << ",\"ms_phases\":{";
     const PhaseTimes& t = sim.LastPhaseTimes();
     for (int i = 0; i < PhaseTimes::kCount; ++i) o << (i ? "," : "") << "\"" << PhaseTimes::Name(i) << "\":" << Num(t.ms[i]);
-    o << "}}";
+    o << "}";
+    // Bodies: state after the step and the impulse the fluid applied during it (issue 5).
+    if (sim.BodyCount() > 0) {
+        o << ",\"bodies\":[";
+        const Span<const BodyInfo> bodies = sim.Bodies();
+        for (std::size_t i = 0; i < bodies.size(); ++i) {
+            const BodyInfo& b = bodies[i];
+            o << (i ? "," : "") << "{\"id\":" << b.handle.id << ",\"position\":" << Arr(b.desc.position)
+              << ",\"velocity\":" << Arr(b.desc.velocity) << ",\"angular_velocity\":" << Arr(b.desc.angularVelocity)
+              << ",\"temperature\":" << Num(b.desc.temperature) << ",\"impulse\":" << Arr(b.impulse.linear)
+              << ",\"angular_impulse\":" << Arr(b.impulse.angular) << ",\"heat\":" << Num(b.impulse.heat) << "}";
+        }
+        o << "]";
+    }
+    o << "}";
     return o.str();
 }
 

@@ -178,6 +178,7 @@ void ParseSimulation(const json& j, Scene* scene) {
     s.maxVortons = std::uint32_t(o.Int("max_vortons", s.maxVortons, 0, 4000000000L));
     s.maxTracers = std::uint32_t(o.Int("max_tracers", s.maxTracers, 0, 4000000000L));
     s.trackJerk = o.Bool("track_jerk", s.trackJerk);
+    s.tracerVolume = float(o.Number("tracer_volume", s.tracerVolume, 0, kBig));
 }
 
 VortonDistribution ParseVortonDist(const json& j, const std::string& path, float ambientT, float ambientDensity) {
@@ -237,6 +238,7 @@ VortonDistribution ParseVortonDist(const json& j, const std::string& path, float
         n.count = int(o.Int("count", n.count, 1, 50000000));
         n.magnitude = float(o.Number("magnitude", n.magnitude, 0, kBig));
         n.seed = std::uint64_t(o.Int("seed", 1, 0, 1L << 62));
+        n.temperature = float(o.Number("temperature", 0, 0, kBig));
     } else if (type == "sheet") {
         d.type = VortonDistribution::Type::Sheet;
         SheetDesc& sh = d.sheet;
@@ -337,6 +339,54 @@ EmitterDesc ParseEmitter(const json& j, const std::string& path, int index, floa
     return e;
 }
 
+// One rigid body of "bodies" (docs/scene-format.md): shape sphere|box, mode dynamic|kinematic|fixed.
+BodyDesc ParseBody(const json& j, const std::string& path) {
+    Obj o(j, path);
+    BodyDesc b;
+    const std::string shape = o.String("shape", "sphere");
+    if (!Parse(shape, &b.shape)) Fail(o.Path("shape"), "unknown shape \"" + shape + "\" (sphere or box)");
+    const std::string mode = o.String("mode", "dynamic");
+    if (!Parse(mode, &b.mode)) Fail(o.Path("mode"), "unknown mode \"" + mode + "\" (dynamic, kinematic or fixed)");
+    b.position = o.Vector("center", b.position);
+    if (b.shape == BodyShape::Sphere) {
+        b.radius = float(o.Number("radius", b.radius, 1e-9, kBig));
+        if (o.Has("half_extents")) Fail(o.Path("half_extents"), "a sphere has a radius, not half_extents");
+        if (o.Has("orientation")) Fail(o.Path("orientation"), "a sphere has no orientation (boxes only)");
+    } else {
+        if (o.Has("radius")) Fail(o.Path("radius"), "a box has half_extents, not a radius");
+        b.halfExtents = o.Vector("half_extents", b.halfExtents);
+        for (int a = 0; a < 3; ++a)
+            if (!(b.halfExtents[a] > 0)) Fail(o.Path("half_extents") + "[" + std::to_string(a) + "]", "must be > 0");
+        if (const json* q = o.Get("orientation")) {
+            if (!q->is_array() || q->size() != 4) Fail(o.Path("orientation"), "expected [w, x, y, z], got " + Show(*q));
+            float c[4];
+            for (int a = 0; a < 4; ++a) {
+                const json& e = (*q)[a];
+                if (!e.is_number() || !std::isfinite(e.get<double>()))
+                    Fail(o.Path("orientation") + "[" + std::to_string(a) + "]", "expected a finite number, got " + Show(e));
+                c[a] = e.get<float>();
+            }
+            if (!(c[0] * c[0] + c[1] * c[1] + c[2] * c[2] + c[3] * c[3] > 1e-12f))
+                Fail(o.Path("orientation"), "must be a non-zero quaternion [w, x, y, z]");
+            b.orientation = Quat{c[0], c[1], c[2], c[3]};
+        }
+    }
+    b.mass = float(o.Number("mass", b.mass, 1e-12, kBig));
+    b.velocity = o.Vector("velocity", b.velocity);
+    if (b.mode == BodyMode::Fixed && !(b.velocity == Vec3{0, 0, 0}))
+        Fail(o.Path("velocity"), "a fixed body must have zero velocity (use mode kinematic to move it)");
+    b.angularVelocity = o.Vector("angular_velocity", b.angularVelocity);
+    b.temperature = float(o.Number("temperature", 0, 0, kBig));
+    b.heatCapacity = float(o.Number("heat_capacity", b.heatCapacity, 0, kBig));
+    b.conductivity = float(o.Number("conductivity", b.conductivity, 0, kBig));
+    b.boundaryThickness = float(o.Number("boundary_thickness", b.boundaryThickness, 1e-6, 10));
+    b.boundaryGain = float(o.Number("boundary_gain", b.boundaryGain, 0, 1));
+    b.spin = float(o.Number("spin", b.spin, 0, 10));
+    const Status st = Validate(b);  // backstop: the library's own checks
+    if (!st.ok()) Fail(path, st.message);
+    return b;
+}
+
 TracerDistribution ParseTracerDist(const json& j, const std::string& path) {
     Obj o(j, path);
     TracerDistribution d;
@@ -378,6 +428,11 @@ Status ParseScene(const std::string& text, const std::string& source, Scene* out
             if (!t->is_array()) Fail("$.tracers", "expected a list of distributions");
             for (std::size_t i = 0; i < t->size(); ++i)
                 scene.tracers.push_back(ParseTracerDist((*t)[i], "$.tracers[" + std::to_string(i) + "]"));
+        }
+        if (const json* b = root.Get("bodies")) {
+            if (!b->is_array()) Fail("$.bodies", "expected a list of bodies");
+            for (std::size_t i = 0; i < b->size(); ++i)
+                scene.bodies.push_back(ParseBody((*b)[i], "$.bodies[" + std::to_string(i) + "]"));
         }
         if (const json* e = root.Get("emitters")) {
             if (!e->is_array()) Fail("$.emitters", "expected a list of emitters");
@@ -502,9 +557,25 @@ std::unique_ptr<Simulation> CreateSimulation(const Scene& scene, long vortonCoun
     std::vector<Vec3> t;
     Status st = BuildParticles(scene, vortonCount, tracerCount, &v, &t);
     std::unique_ptr<Simulation> sim;
-    if (st.ok()) sim = Simulation::Create(scene.settings, &st, hostArena);
+    Settings settings = scene.settings;
+    if (!scene.bodies.empty() && settings.tracerVolume == 0.0f) {
+        // Tracer mass for body coupling: the fluid volume the tracer boxes fill, shared by their tracers.
+        double volume = 0.0;
+        for (const auto& d : scene.tracers) {
+            double boxVolume = 1.0;
+            for (int a = 0; a < 3; ++a)
+                if (d.max[a] > d.min[a]) boxVolume *= double(d.max[a]) - d.min[a];
+            if (d.count > 0) volume += boxVolume;
+        }
+        if (!t.empty() && volume > 0) settings.tracerVolume = float(volume / double(t.size()));
+    }
+    if (st.ok()) sim = Simulation::Create(settings, &st, hostArena);
     if (st.ok()) st = sim->AddVortons(v);
     if (st.ok()) st = sim->AddTracers(t);
+    for (std::size_t i = 0; st.ok() && i < scene.bodies.size(); ++i) {
+        st = sim->AddBody(scene.bodies[i]);
+        if (!st.ok()) st = Status::Invalid("$.bodies[" + std::to_string(i) + "]: " + st.message);
+    }
     for (std::size_t i = 0; st.ok() && i < scene.emitters.size(); ++i) {
         st = sim->AddEmitter(scene.emitters[i]);
         if (!st.ok()) st = Status::Invalid("$.emitters[" + std::to_string(i) + "]: " + st.message);

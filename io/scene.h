@@ -34,6 +34,7 @@ struct Scene {
     std::vector<VortonDistribution> vortons;
     std::vector<TracerDistribution> tracers;
     std::vector<EmitterDesc> emitters;  ///< Added to the simulation in file order ("emitters").
+    std::vector<BodyDesc> bodies;       ///< Rigid bodies ("bodies"), added in file order (ids 1, 2, ...).
 };
 
 /// Parses scene JSON text; `source` names the text in messages (a file name).
@@ -50,8 +51,9 @@ std::vector<std::string> BuiltinScenes();
 Status BuildParticles(const Scene& scene, long vortonCount, long tracerCount, std::vector<VortonDesc>* vortons,
                       std::vector<Vec3>* tracers);
 
-/// Convenience: create a simulation from a scene (settings + particles + emitters; emitter rates are not
-/// rescaled by vortonCount / tracerCount).
+/// Convenience: create a simulation from a scene (settings + particles + emitters + bodies; emitter rates
+/// are not rescaled by vortonCount / tracerCount). With bodies and Settings::tracerVolume 0, the tracer
+/// volume is set to the total volume of the tracer boxes over the tracer count.
 std::unique_ptr<Simulation> CreateSimulation(const Scene& scene, long vortonCount, long tracerCount, Status* status,
                                              tbb::task_arena* hostArena = nullptr);
 

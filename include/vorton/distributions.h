@@ -77,6 +77,9 @@ struct NoiseBoxDesc {
     int count = 1000;
     float magnitude = 1.0f;  ///< Max |omega component| (1/s).
     std::uint64_t seed = 1;
+    /// Temperature of the box's fluid in K; 0 = ambient. Layers of boxes make a stratified fluid (with
+    /// Settings::heat, rho = rho0 T0 / T). Typical 270..330.
+    float temperature = 0.0f;
 };
 
 /// Each Make* validates its description (message names the field and value) and appends to *out.

@@ -83,6 +83,10 @@ struct Settings {
     Vec3 gravity{0.0f, 0.0f, -10.0f};        ///< Gravity g in m/s^2. Typical (0,0,-10).
     float ambientDensity = 1.0f;             ///< rho0 in kg/m^3. Typical 1.
     float ambientTemperature = 300.0f;       ///< T0 in K. Typical 300.
+    /// Fluid volume (m^3) one tracer stands for; a tracer's mass is ambientDensity * tracerVolume, which
+    /// sets how hard tracers push on bodies (SPEC §7). 0 = automatic: the volume of the box around the
+    /// tracers at the first step with bodies, divided by their count. Typical: box volume / tracer count.
+    float tracerVolume = 0.0f;
 
     // --- Heat, buoyancy, combustion (pay for what you use: each is off unless enabled) ----------------
     bool heat = false;         ///< Per-vorton temperature channel and heat PSE. Typical false.

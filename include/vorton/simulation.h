@@ -9,6 +9,7 @@
 
 #include <oneapi/tbb/task_arena.h>
 
+#include "vorton/body.h"
 #include "vorton/emitter.h"
 #include "vorton/math.h"
 #include "vorton/settings.h"
@@ -98,6 +99,23 @@ public:
     /// an unknown handle.
     Status RemoveEmitter(EmitterHandle handle);
     std::size_t EmitterCount() const;
+
+    /// Adds a rigid body (validated; message names the field). Bodies interact with the fluid in pipeline
+    /// step 7 of every following step, in the order they were added. *handle (may be null) receives its id.
+    Status AddBody(const BodyDesc& desc, BodyHandle* handle = nullptr);
+    /// Removes a body; InvalidArgument for an unknown handle.
+    Status RemoveBody(BodyHandle handle);
+    /// Sets pose, velocities and temperature (validated, orientation normalised). For kinematic bodies this
+    /// is the host's per-step drive: the state at the start of the next step, which then moves the body by
+    /// velocity * dt and reports the fluid's impulse. Dynamic and fixed bodies accept it as a teleport
+    /// (fixed bodies need zero velocity).
+    Status SetBodyState(BodyHandle handle, const BodyState& state);
+    Status GetBodyState(BodyHandle handle, BodyState* state) const;
+    /// Impulse and angular impulse the fluid applied to the body during the last step (and the heat).
+    Status GetBodyImpulse(BodyHandle handle, BodyImpulse* impulse) const;
+    std::size_t BodyCount() const;
+    /// All bodies in id order (shape, pose, last impulse), for rendering. Valid until the next mutating call.
+    Span<const BodyInfo> Bodies() const;
 
     /// Advances by dt seconds (dt > 0, finite). Never throws; a non-finite state is reported, not kept
     /// silently: the status names the step and the stage that produced it.

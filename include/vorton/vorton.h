@@ -2,6 +2,7 @@
 // Umbrella header of the Vorton library.
 #pragma once
 
+#include "vorton/body.h"
 #include "vorton/distributions.h"
 #include "vorton/emitter.h"
 #include "vorton/math.h"

@@ -249,6 +249,20 @@ std::uint64_t HashState(const Simulation::Impl& sim) {
         f.Value(e.carry);
         f.Value(e.emitted);
     }
+    // Bodies (src/bodies) in id order: pose, velocities, temperature, the last step's impulse and heat
+    // (nothing for a scene without bodies, so its hash is unchanged).
+    if (!sim.bodies.empty()) f.Value(std::uint64_t(sim.bodies.size()));
+    for (const BodyInfo& b : sim.bodies) {
+        const BodyDesc& d = b.desc;
+        const Quat& q = d.orientation;
+        const float v[] = {d.position.x, d.position.y, d.position.z, q.w, q.x, q.y, q.z,
+                           d.velocity.x, d.velocity.y, d.velocity.z, d.angularVelocity.x, d.angularVelocity.y,
+                           d.angularVelocity.z, d.temperature, b.impulse.linear.x, b.impulse.linear.y,
+                           b.impulse.linear.z, b.impulse.angular.x, b.impulse.angular.y, b.impulse.angular.z};
+        f.Value(b.handle.id);
+        for (float x : v) f.Value(x);
+        f.Value(b.heatTotal);
+    }
     return f.h;
 }
 

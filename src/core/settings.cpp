@@ -75,6 +75,7 @@ Status Validate(const Settings& s) {
     c.Vec("gravity", s.gravity);
     c.Positive("ambientDensity", s.ambientDensity);
     c.Positive("ambientTemperature", s.ambientTemperature);
+    c.NonNegative("tracerVolume", s.tracerVolume);
     c.NonNegative("diffusivity", s.diffusivity);
     c.Finite("buoyancyGain", s.buoyancyGain);
     c.Require(!s.buoyancy || s.heat, "buoyancy", 1, "requires settings.heat (density comes from temperature)");

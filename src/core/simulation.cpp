@@ -7,17 +7,18 @@
 #include <cstdio>
 #include <limits>
 
+#include "bodies/bodies.h"
 #include "core/diagnostics.h"
 #include "core/fp_env.h"
 #include "core/parallel.h"
 #include "core/simulation_impl.h"
 #include "core/timer.h"
 #include "particles/advect.h"
-#include "velocity/direct.h"
 #include "physics/baroclinic.h"
 #include "physics/combustion.h"
 #include "physics/pse.h"
 #include "physics/stretching.h"
+#include "velocity/direct.h"
 #include "velocity/velocity_stage.h"
 
 namespace vorton {
@@ -42,9 +43,9 @@ Status CheckFinite(const Simulation::Impl& sim, const char* stage) {
                           {"vorton vorticity", detail::FirstNonFinite(sim.vort)},
                           {"vorton velocity", detail::FirstNonFinite(sim.vel)},
                           {"vorton temperature", detail::FirstNonFinite(sim.temperature)},
-                          {"tracer position", detail::FirstNonFinite(sim.tracerPos)},
                           {"vorton fuel", detail::FirstNonFinite(sim.fuel)},
                           {"vorton flame", detail::FirstNonFinite(sim.flame)},
+                          {"tracer position", detail::FirstNonFinite(sim.tracerPos)},
                           {"tracer velocity", detail::FirstNonFinite(sim.tracerVel)}};
     for (const Item& it : items)
         if (it.index != kNone)
@@ -171,6 +172,9 @@ StepStatus Simulation::Step(float dt) {
         // 6. Advection of vortons and tracers.
         detail::Advect(s, dt);
         if (!stage("advection")) return;
+        // 7. Fluid-body interaction, then body update (src/bodies; timed as kPhaseBodies inside).
+        if (result.ok()) result.status = detail::StepBodies(s, dt);
+        if (!stage("bodies")) return;
         // Jerk metric from the new positions (SPEC §8).
         detail::UpdateJerk(s, dt);
         // 8. Emit and kill particles (particles/emitters.h), then sample the tracer scalars for rendering.

@@ -9,11 +9,12 @@
 
 #include <oneapi/tbb/task_arena.h>
 
+#include "bodies/body_scratch.h"
 #include "core/arrays.h"
 #include "grid/uniform_grid.h"
+#include "physics/physics_scratch.h"
 #include "particles/emitters.h"
 #include "particles/tracer_scalars.h"
-#include "physics/physics_scratch.h"
 #include "velocity/kernel.h"
 #include "velocity/poisson.h"
 #include "velocity/treecode.h"
@@ -89,6 +90,13 @@ struct Simulation::Impl {
     // step: temperature only when settings.heat, fuel/flame/smoke only when settings.combustion.
     std::vector<float> tracerTemperature, tracerFuel, tracerFlame, tracerSmoke;
     detail::TracerScalarGrid tracerScalarGrid;
+
+    // Rigid bodies (src/bodies), in id order; ids are never reused. tracerVolumeAuto is the automatic
+    // Settings::tracerVolume (0 until the first body step with tracers fixes it).
+    std::vector<BodyInfo> bodies;
+    std::uint32_t nextBodyId = 1;
+    float tracerVolumeAuto = 0.0f;
+    detail::BodyScratch bodyScratch;
 
     std::uint64_t step = 0;
     double time = 0.0;

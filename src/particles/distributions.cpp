@@ -127,6 +127,8 @@ Status MakeNoiseBox(const NoiseBoxDesc& d, std::vector<VortonDesc>* out) {
     for (int a = 0; a < 3; ++a)
         if (!(d.max[a] >= d.min[a])) return Bad("noise-box.max", d.max[a], "must be >= min on every axis");
     if (!(d.count > 0 && d.count <= 50000000)) return Bad("noise-box.count", d.count, "must be in [1, 5e7]");
+    if (!(std::isfinite(d.temperature) && d.temperature >= 0))
+        return Bad("noise-box.temperature", d.temperature, "must be finite and >= 0 K (0 = ambient)");
     if (!(std::isfinite(d.magnitude) && d.magnitude >= 0)) return Bad("noise-box.magnitude", d.magnitude, "must be finite and >= 0");
     const Vec3 ext = d.max - d.min;
     double vol = 1;
@@ -147,6 +149,7 @@ Status MakeNoiseBox(const NoiseBoxDesc& d, std::vector<VortonDesc>* out) {
         v.vorticity = Vec3{UniformSigned(d.seed, 0, i, 3), UniformSigned(d.seed, 0, i, 4), UniformSigned(d.seed, 0, i, 5)} *
                       d.magnitude;
         v.radius = r;
+        v.temperature = d.temperature;  // 0 = ambient (AddVortons)
         out->push_back(v);
     }
     return {};

@@ -1,0 +1,79 @@
+// SPDX-License-Identifier: MIT
+// Stage 7 of the step (SPEC §2, §7): fluid-body interaction, then body update. One sub-stage per file:
+//   body_dynamics.cpp    buoyancy F = g (m - rho_bar V), semi-implicit Euler pose advance, impulse update
+//   body_flow.cpp        the flow induced by the body's own rotation (the spin term)
+//   vorton_boundary.cpp  no-through / no-slip boundary condition on vortons, angular impulse to the body
+//   tracer_collision.cpp tracers projected to the surface, momentum change to the body
+//   body_heat.cpp        conduction between body and touching vortons
+//   body_stage.cpp       the order of the above (StepBodies)
+//   body_store.cpp       the public API (AddBody, RemoveBody, SetBodyState, ...) and validation
+//
+// Order within the stage (for every body in id order): the pose is advanced first (dynamic: gravity and
+// buoyancy, then x += v dt; kinematic: x += v dt with the host's velocities), the particles advected this
+// step are made consistent with the new pose (so that after every step no particle centre lies inside a
+// body), and the impulses the fluid gave then update the velocities of dynamic bodies. Bodies are treated
+// one after the other; within a body every parallel loop writes only its own particles and the impulse
+// sums are deterministic reductions by recursive halving (core/parallel.h).
+#pragma once
+
+#include "core/simulation_impl.h"
+#include "vorton/body.h"
+
+namespace vorton::detail {
+
+/// Sums of one body's interaction with the vortons or the tracers (double: exact bookkeeping).
+struct BodyExchange {
+    double linear[3] = {0, 0, 0};   ///< Impulse on the body (N s).
+    double angular[3] = {0, 0, 0};  ///< Angular impulse on the body about its centre (N m s).
+    double heat = 0;                ///< Heat into the fluid (J).
+    double capacity = 0;            ///< Sum of the touching vortons' heat capacities (J/K), heat stage only.
+    std::uint32_t contacts = 0;
+};
+BodyExchange Combine(const BodyExchange& a, const BodyExchange& b);
+
+/// The whole stage. Returns NonFinite naming the body when its state stops being finite.
+Status StepBodies(Simulation::Impl& sim, float dt);
+
+// --- Sub-stages (exposed for the unit tests) ---------------------------------------------------------------
+/// Mean fluid density through the body (kg/m^3): the density grid of the baroclinic stage when it was built
+/// this step, else rho' = rho0 (T0/T - 1) of the vortons smoothed with a tent kernel of one grid cell,
+/// sampled at the centre and at six (sphere) or eight (box) interior points; rho0 without heat.
+double SampleBodyDensity(const Simulation::Impl& sim, const BodyDesc& body);
+/// Dynamic: v += dt g (m - rho_bar V) / m, then x += v dt, q integrated with Omega. Kinematic: x += v dt.
+void AdvanceBody(const Simulation::Impl& sim, BodyDesc* body, float dt);
+/// Biot-Savart strength (V_b / 4 pi) 2 Omega spin of the body's own solid-rotation vorticity (m^3/s).
+Vec3 BodySpinStrength(const BodyDesc& body);
+/// The flow of the body's own rotation at x (m/s).
+Vec3 BodySpinVelocity(const BodyDesc& body, Vec3 x);
+/// Moves every vorton and tracer by the flow of the body's own rotation, u_B dt, and adds u_B to their
+/// velocities (operator splitting; body_flow.cpp). No-op for spin 0 or a body at rest.
+void AdvectByBodySpin(Simulation::Impl& sim, const BodyDesc& body, float dt);
+/// Finds the vortons touching the body (distance to the surface < boundaryThickness * r) and the fluid
+/// velocity at their contact points (this step's field without their own contribution, plus the bodies'
+/// rotation flow). Must run before LinearizeVortonBoundary / ApplyVortonBoundary for this body.
+void PrepareVortonContacts(Simulation::Impl& sim, const BodyDesc& body, float dt);
+/// Adds the linear response of the vortons' impulse on the body to its velocities (placements held fixed).
+void LinearizeVortonBoundary(const Simulation::Impl& sim, const BodyDesc& body, BodyLinearization* lin);
+/// Boundary condition on the prepared vortons, with the body's velocities in `body`. Returns the impulse
+/// the vortons gave the body, -rho0/2 Sum s' x (alpha' - alpha), and the angular impulse about its
+/// centre, -rho0/3 Sum s' x (s' x (alpha' - alpha)), s' = x' - c (x' the vorton's new position).
+BodyExchange ApplyVortonBoundary(Simulation::Impl& sim, const BodyDesc& body);
+/// Finds the tracers inside or on the body (in id order).
+void PrepareTracerContacts(Simulation::Impl& sim, const BodyDesc& body);
+/// Adds the linear response of the tracers' impulse on the body to its velocities.
+void LinearizeTracerCollisions(const Simulation::Impl& sim, const BodyDesc& body, float tracerMass,
+                               BodyLinearization* lin);
+/// Tracer collisions for the prepared tracers. Returns -Sum dp and -Sum (x' - c) x dp,
+/// dp = m_t (v_surface - u), with the body's velocities in `body`.
+BodyExchange CollideTracers(Simulation::Impl& sim, const BodyDesc& body, float tracerMass);
+/// Implicit coupling of a dynamic body: solves (M - A) X = M X* + c, M = diag(m I, I_world), for the
+/// end-of-step velocities X = (v, Omega) given the velocities X* before the fluid's impulse. Returns false
+/// (and leaves X*) when the system is singular.
+bool SolveCoupledVelocities(const BodyDesc& body, const BodyLinearization& lin, Vec3* v, Vec3* omega);
+/// Heat exchange with the touching vortons for one body; returns the heat into the fluid. Needs heat.
+BodyExchange ExchangeHeat(Simulation::Impl& sim, const BodyDesc& body, float dt);
+/// Tracer mass (kg) used by the collisions: rho0 * tracerVolume (automatic volume when 0, fixed at the
+/// first call with tracers).
+float TracerMass(Simulation::Impl& sim);
+
+}  // namespace vorton::detail

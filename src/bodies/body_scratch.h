@@ -1,0 +1,32 @@
+// SPDX-License-Identifier: MIT
+// Scratch buffers of the body stage (src/bodies), kept in Simulation::Impl across steps so that the stage
+// allocates nothing after warm-up. Empty while a simulation has no bodies.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/arrays.h"
+
+namespace vorton::detail {
+
+struct BodyScratch {
+    std::vector<std::uint8_t> touching;   ///< Per vorton: inside the boundary band of the current body.
+    std::vector<std::uint32_t> contacts;  ///< Touching vortons in id order.
+    Vec3Array contactPoint;               ///< Closest surface point per contact.
+    Vec3Array contactVelocity;            ///< Fluid velocity there (without the vorton's own field).
+    std::vector<std::uint32_t> direct;    ///< Contacts whose velocity needs direct summation.
+    Vec3Array directPoint, directVelocity;
+    std::vector<std::uint8_t> tracerTouching;   ///< Per tracer: inside or on the current body.
+    std::vector<std::uint32_t> tracerContacts;  ///< Touching tracers in id order.
+};
+
+/// Linear response of the fluid's impulse on a body to the body's velocities X = (v, Omega):
+/// (J, L) = c + A X (N s and N m s about the centre), accumulated over the vorton and tracer contacts.
+/// The body stage solves (M - A) X = M X* + c for the end-of-step velocities (implicit coupling).
+struct BodyLinearization {
+    double A[6][6] = {};
+    double c[6] = {};
+};
+
+}  // namespace vorton::detail

@@ -1,0 +1,150 @@
+// SPDX-License-Identifier: MIT
+// Tracer collisions (SPEC §7; article part 4, made deterministic as in part 12):
+//
+//   a tracer whose centre is inside or on a body is projected to the closest surface point (plus a
+//   clearance far below any physical length), takes the surface velocity v_s = v + Omega x (x' - c), and
+//   its momentum change dp = m_t (v_s - u) goes to the body:  J = -Sum dp,  L = -Sum (x' - c) x dp.
+//
+// Tracer mass m_t = rho0 * Settings::tracerVolume (the fluid volume one tracer stands for; automatic when
+// 0). The sum over tracers is the seed's deterministic reduction: recursive halving with
+// tbb::parallel_invoke, the two halves added in fixed order (core/parallel.h ReduceHalving), so the
+// impulse has the same bits for any thread count; each task writes only its own tracers.
+#include <algorithm>
+#include <cmath>
+
+#include "bodies/bodies.h"
+#include "bodies/body_geometry.h"
+#include "core/parallel.h"
+
+namespace vorton::detail {
+
+float TracerMass(Simulation::Impl& sim) {
+    const Settings& s = sim.settings;
+    if (s.tracerVolume > 0.0f) return s.ambientDensity * s.tracerVolume;
+    const std::size_t n = sim.tracerPos.size();
+    if (sim.tracerVolumeAuto == 0.0f && n > 0) {
+        // Automatic: the axis-aligned box around the tracers (collapsed axes skipped) over their count.
+        const auto ext = [](const std::vector<float>& v) {
+            const auto mm = std::minmax_element(v.begin(), v.end());
+            return double(*mm.second) - double(*mm.first);
+        };
+        double vol = 1.0;
+        int active = 0;
+        for (const std::vector<float>* c : {&sim.tracerPos.x, &sim.tracerPos.y, &sim.tracerPos.z}) {
+            const double e = ext(*c);
+            if (e > 0) {
+                vol *= e;
+                ++active;
+            }
+        }
+        sim.tracerVolumeAuto = active ? float(vol / double(n)) : 0.0f;
+    }
+    return s.ambientDensity * sim.tracerVolumeAuto;
+}
+
+void PrepareTracerContacts(Simulation::Impl& sim, const BodyDesc& body) {
+    const std::size_t n = sim.tracerPos.size();
+    BodyScratch& bs = sim.bodyScratch;
+    bs.tracerContacts.clear();
+    if (n == 0) return;
+    if (sim.tracerVel.size() != n) sim.tracerVel.resize(n);
+    const float reach = BoundingRadius(body);
+    const Vec3 c = body.position;
+    bs.tracerTouching.assign(n, 0);
+    ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i) {
+            const Vec3 rel = sim.tracerPos.get(i) - c;
+            if (Dot(rel, rel) > reach * reach) continue;  // outside the bounding sphere
+            bs.tracerTouching[i] = QuerySurface(body, sim.tracerPos.get(i)).distance <= 0.0f;
+        }
+    });
+    for (std::size_t i = 0; i < n; ++i)
+        if (bs.tracerTouching[i]) bs.tracerContacts.push_back(std::uint32_t(i));
+}
+
+void LinearizeTracerCollisions(const Simulation::Impl& sim, const BodyDesc& body, float tracerMass,
+                               BodyLinearization* lin) {
+    const BodyScratch& bs = sim.bodyScratch;
+    const std::size_t m = bs.tracerContacts.size();
+    if (m == 0) return;
+    const float clear = Clearance(body);
+    const Vec3 c = body.position;
+    const double mt = tracerMass;
+    // dp = m_t (v + Omega x s - u):  J = -Sum dp = Sum m_t u - Sum m_t [I | -[s]x] X,
+    //                                L = -Sum s x dp = Sum m_t s x u - Sum m_t [s]x [I | -[s]x] X.
+    const BodyLinearization sum = ReduceHalving<BodyLinearization>(
+        0, m, 1024,
+        [&](std::size_t b, std::size_t e) {
+            BodyLinearization l;
+            for (std::size_t q = b; q < e; ++q) {
+                const std::uint32_t i = bs.tracerContacts[q];
+                const SurfacePoint sp = QuerySurface(body, sim.tracerPos.get(i));
+                const Vec3 xn = sp.contact + sp.normal * clear;
+                const double s[3] = {double(xn.x) - c.x, double(xn.y) - c.y, double(xn.z) - c.z};
+                const double u[3] = {sim.tracerVel.x[i], sim.tracerVel.y[i], sim.tracerVel.z[i]};
+                const double su[3] = {s[1] * u[2] - s[2] * u[1], s[2] * u[0] - s[0] * u[2], s[0] * u[1] - s[1] * u[0]};
+                // [s]x and [s]x [s]x = s s^T - |s|^2 I.
+                const double S[3][3] = {{0, -s[2], s[1]}, {s[2], 0, -s[0]}, {-s[1], s[0], 0}};
+                const double s2 = s[0] * s[0] + s[1] * s[1] + s[2] * s[2];
+                for (int r = 0; r < 3; ++r) {
+                    l.c[r] += mt * u[r];
+                    l.c[3 + r] += mt * su[r];
+                    l.A[r][r] -= mt;
+                    for (int k = 0; k < 3; ++k) {
+                        l.A[r][3 + k] += mt * S[r][k];         // -m [ -[s]x ]
+                        l.A[3 + r][k] -= mt * S[r][k];         // -m [s]x
+                        const double ss = s[r] * s[k] - (r == k ? s2 : 0.0);
+                        l.A[3 + r][3 + k] += mt * ss;          // -m [s]x (-[s]x) = m [s]x [s]x
+                    }
+                }
+            }
+            return l;
+        },
+        [](const BodyLinearization& a, const BodyLinearization& b) {
+            BodyLinearization r;
+            for (int i = 0; i < 6; ++i) {
+                r.c[i] = a.c[i] + b.c[i];
+                for (int j = 0; j < 6; ++j) r.A[i][j] = a.A[i][j] + b.A[i][j];
+            }
+            return r;
+        });
+    for (int i = 0; i < 6; ++i) {
+        lin->c[i] += sum.c[i];
+        for (int j = 0; j < 6; ++j) lin->A[i][j] += sum.A[i][j];
+    }
+}
+
+BodyExchange CollideTracers(Simulation::Impl& sim, const BodyDesc& body, float tracerMass) {
+    const BodyScratch& bs = sim.bodyScratch;
+    const std::size_t m = bs.tracerContacts.size();
+    if (m == 0) return {};
+    const float clear = Clearance(body);
+    const Vec3 c = body.position;
+    const double mass = tracerMass;
+
+    auto leaf = [&](std::size_t b, std::size_t e) {
+        BodyExchange ex;
+        for (std::size_t q = b; q < e; ++q) {
+            const std::uint32_t i = bs.tracerContacts[q];
+            const SurfacePoint sp = QuerySurface(body, sim.tracerPos.get(i));
+            const Vec3 xn = sp.contact + sp.normal * clear;
+            const Vec3 vs = SurfaceVelocity(body, xn);
+            const Vec3 u = sim.tracerVel.get(i);
+            sim.tracerPos.set(i, xn);
+            sim.tracerVel.set(i, vs);
+            const double dp[3] = {mass * (double(vs.x) - u.x), mass * (double(vs.y) - u.y), mass * (double(vs.z) - u.z)};
+            const double s[3] = {double(xn.x) - c.x, double(xn.y) - c.y, double(xn.z) - c.z};
+            ex.linear[0] -= dp[0];
+            ex.linear[1] -= dp[1];
+            ex.linear[2] -= dp[2];
+            ex.angular[0] -= s[1] * dp[2] - s[2] * dp[1];
+            ex.angular[1] -= s[2] * dp[0] - s[0] * dp[2];
+            ex.angular[2] -= s[0] * dp[1] - s[1] * dp[0];
+            ++ex.contacts;
+        }
+        return ex;
+    };
+    return ReduceHalving<BodyExchange>(0, m, 4096, leaf, Combine);
+}
+
+}  // namespace vorton::detail
