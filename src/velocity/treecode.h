@@ -41,8 +41,9 @@ struct TreeStats {
 };
 TreeStats GetTreeStats(const TreeCode& tree);
 
-/// Far-field correction of accepted cells: the dipole term of the multipole expansion about the centroid
-/// (on by default; off gives the plain supervorton of the reference). For measurements and tests.
+/// Far-field correction of accepted cells: the dipole term of the multipole expansion about the centroid.
+/// Off by default: on the ring it cut the error at theta 0.5 only from 0.9 % to 0.7 % for 1.7x the time,
+/// while theta 0.3 without it reaches 0.4 % at the same cost. Takes effect at the next BuildTree.
 void SetTreeDipole(TreeCode& tree, bool enabled);
 
 }  // namespace vorton::detail

@@ -4,6 +4,9 @@
 //   * tree-grid and direct-grid without mollification are jerky: >= 3x direct-vortons (the seed: 5-30x);
 //   * tree-grid with auto-mollification L = 2 tracks direct-vortons: within [0.5, 2]x (the seed's Fig. 10);
 //   * a larger length scale is smoother still: jerk(L = 5) < jerk(L = 2).
+// Measured (4088 vortons, steps 10..60, mean jerk_mean in m/s^3): direct-vortons 11.36; tree-grid off 51.4
+// (4.5x), direct-grid off 42.3 (3.7x), tree-grid L = 2 14.3 (1.26x), L = 5 7.85; tree-vortons off: super
+// leaves 27.3 (2.4x), original leaves 11.5 (1.01x). The seed: 4.7x for tree-grid off, 6x tree-vortons.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -99,8 +102,8 @@ TEST_F(Jerk, LargerMollificationIsSmoother) {
 
 TEST_F(Jerk, TreeVortonsSuperLeavesAreJerkierThanOriginalLeaves) {
     // The seed: supervortons in the leaf layer act on nearby vortons like self-influence, so tree-vortons
-    // stays jerky; original vortons in the leaves make it smooth. Measured: super / original = 2.3,
-    // original / direct-vortons = 1.07 (4000 vortons, no mollification); bounds 1.5x and [0.5, 2]x.
+    // stays jerky; original vortons in the leaves make it smooth. Measured: super / original = 2.4,
+    // original / direct-vortons = 1.01 (4000 vortons, no mollification); bounds 1.5x and [0.5, 2]x.
     const double sup = Get({VelocityMethod::TreeVortons, 0.0f, LeafMode::Super});
     const double orig = Get({VelocityMethod::TreeVortons, 0.0f, LeafMode::Original});
     std::printf("jerk ratio tree-vortons super / original = %.3g, original / direct-vortons = %.3g\n", sup / orig,

@@ -118,8 +118,8 @@ TEST(TreeCode, ThetaZeroReproducesDirectSummation) {
 
 TEST(TreeCode, ErrorFallsMonotonicallyAsThetaTightens) {
     // Ring of 4000 vortons, core L = 2 (the default), error against the double direct sum at the vortons
-    // and at the grid nodes. Measured (rel rms at vortons, leaf=original): 3.4 % at theta 1, 0.9 % at 0.5,
-    // 0.07 % at 0.15; the bounds below leave about 2x margin.
+    // and at the grid nodes. Measured (rel rms, vortons / nodes): theta 1: 1.6 % / 2.0 %, 0.5: 0.21 % /
+    // 0.53 %, 0.15: 0.024 % / 0.035 %; the bounds leave about 2x margin.
     const auto ring = test::StandardRing(4000);
     const TreeSetup s = MakeTreeSetup(ring, 2.0f);
     const std::vector<double> refV = Reference(s.src, s.pos), refN = Reference(s.src, s.nodes);
@@ -135,11 +135,12 @@ TEST(TreeCode, ErrorFallsMonotonicallyAsThetaTightens) {
             prevV = eV;
             prevN = eN;
             if (th == 0.5f) {
-                EXPECT_LT(eV, 0.02);
-                EXPECT_LT(eN, 0.02);
+                EXPECT_LT(eV, 0.005);
+                EXPECT_LT(eN, 0.01);
             }
             if (th == 0.15f) {
-                EXPECT_LT(eV, 0.002);
+                EXPECT_LT(eV, 5e-4);
+                EXPECT_LT(eN, 7e-4);
             }
         }
     }

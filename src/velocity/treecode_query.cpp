@@ -1,0 +1,260 @@
+// SPDX-License-Identifier: MIT
+// Treecode query (SPEC §3): velocity at targets from the pyramid built in treecode.cpp.
+//
+// Targets are sorted by the Morton key of their leaf cell and grouped into blocks: the largest cells of that
+// target pyramid holding at most kBlock targets. For each block the tree is walked from the root; a cell is used
+// whole when
+//   size < theta * d  and  bmax < d,
+// where size is the longest side of the box of the cell's sources, bmax the radius of that box about the
+// centroid c and d the distance from c to the box of the block's targets (<= the distance to each target,
+// so every target sees at least the per-target criterion size / |x - c| < theta). Otherwise the cell is
+// opened. A leaf that is not accepted gives its supervorton (LeafMode::Super, the reference; the seed
+// explains that this near-field self-influence is what keeps tree-vortons jerky) or its original vortons
+// (LeafMode::Original). A cell holding a single source is that source exactly and is taken as is.
+// theta = 0: nothing is used whole, and the leaves give their original vortons in either leaf mode, so the
+// result is direct summation in another order (float round-off only).
+//
+// The accepted cells and original vortons of a block are gathered into small lists and summed by
+// vectorised kernels (16 targets per SIMD block, target_clones AVX-512/AVX2/default, no FMA contraction);
+// each lane sums the list in walk order, which depends only on the block, so the bits never depend on the
+// thread count or the ISA. The monopole kernel has exactly the operation order of the direct kernel.
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "core/parallel.h"
+#include "velocity/treecode_internal.h"
+
+namespace vorton::detail {
+
+namespace {
+
+constexpr std::size_t kBlock = 128;       // Targets per block (a multiple of the 16 SIMD lanes).
+constexpr std::uint32_t kDirectMax = 8;  // Original leaves: cells with this few sources are not opened.
+constexpr int kLanes = 16;
+
+// 16 targets against a list of sources (supervortons or vortons): the direct kernel of SPEC §3.
+__attribute__((target_clones("avx512f", "avx2", "default"))) void MonoBlock16(
+    const TreeSource* __restrict L, std::size_t count, const float* __restrict px, const float* __restrict py,
+    const float* __restrict pz, float* __restrict ox, float* __restrict oy, float* __restrict oz) {
+    float accx[kLanes], accy[kLanes], accz[kLanes];
+    for (int k = 0; k < kLanes; ++k) {
+        accx[k] = ox[k];
+        accy[k] = oy[k];
+        accz[k] = oz[k];
+    }
+    for (std::size_t j = 0; j < count; ++j) {
+        const float xj = L[j].x, yj = L[j].y, zj = L[j].z;
+        const float ax = L[j].ax, ay = L[j].ay, az = L[j].az;
+        const float rho2 = L[j].rho2, inv = L[j].inv;
+        for (int k = 0; k < kLanes; ++k) {
+            const float dx = px[k] - xj, dy = py[k] - yj, dz = pz[k] - zj;
+            const float d2 = dx * dx + dy * dy + dz * dz;
+            const float far = 1.0f / (d2 * std::sqrt(d2));
+            const float kk = d2 < rho2 ? inv : far;
+            const float cx = ay * dz - az * dy;
+            const float cy = az * dx - ax * dz;
+            const float cz = ax * dy - ay * dx;
+            accx[k] += cx * kk;
+            accy[k] += cy * kk;
+            accz[k] += cz * kk;
+        }
+    }
+    for (int k = 0; k < kLanes; ++k) {
+        ox[k] = accx[k];
+        oy[k] = accy[k];
+        oz[k] = accz[k];
+    }
+}
+
+// 16 targets against dipole-corrected supervortons:
+//   u += k1 (A x s - w) + k3 (D s) x s,   k1 = 1/|s|^3 (1/rho^3 inside the core), k3 = 3/|s|^5 (0 inside).
+__attribute__((target_clones("avx512f", "avx2", "default"))) void DipoleBlock16(
+    const TreeDipole* __restrict L, std::size_t count, const float* __restrict px, const float* __restrict py,
+    const float* __restrict pz, float* __restrict ox, float* __restrict oy, float* __restrict oz) {
+    float accx[kLanes], accy[kLanes], accz[kLanes];
+    for (int k = 0; k < kLanes; ++k) {
+        accx[k] = ox[k];
+        accy[k] = oy[k];
+        accz[k] = oz[k];
+    }
+    for (std::size_t j = 0; j < count; ++j) {
+        const TreeDipole& c = L[j];
+        const float cx = c.cx, cy = c.cy, cz = c.cz, ax = c.ax, ay = c.ay, az = c.az;
+        const float wx = c.wx, wy = c.wy, wz = c.wz, rho2 = c.rho2, inv = c.inv;
+        const float dxx = c.d[0], dxy = c.d[1], dxz = c.d[2], dyx = c.d[3], dyy = c.d[4], dyz = c.d[5];
+        const float dzx = c.d[6], dzy = c.d[7], dzz = c.d[8];
+        for (int k = 0; k < kLanes; ++k) {
+            const float sx = px[k] - cx, sy = py[k] - cy, sz = pz[k] - cz;
+            const float r2 = sx * sx + sy * sy + sz * sz;
+            const float far = 1.0f / (r2 * std::sqrt(r2));
+            const bool in = r2 < rho2;
+            const float k1 = in ? inv : far;
+            const float k3 = in ? 0.0f : 3.0f * far / r2;
+            const float qx = dxx * sx + dxy * sy + dxz * sz;
+            const float qy = dyx * sx + dyy * sy + dyz * sz;
+            const float qz = dzx * sx + dzy * sy + dzz * sz;
+            accx[k] += (ay * sz - az * sy - wx) * k1 + (qy * sz - qz * sy) * k3;
+            accy[k] += (az * sx - ax * sz - wy) * k1 + (qz * sx - qx * sz) * k3;
+            accz[k] += (ax * sy - ay * sx - wz) * k1 + (qx * sy - qy * sx) * k3;
+        }
+    }
+    for (int k = 0; k < kLanes; ++k) {
+        ox[k] = accx[k];
+        oy[k] = accy[k];
+        oz[k] = accz[k];
+    }
+}
+
+}  // namespace
+
+void TreeCode::WalkBlock(TreeScratch& s, const float* px, const float* py, const float* pz, std::size_t m,
+                         float theta2, bool original, float* ox, float* oy, float* oz) const {
+    // Box of the block's targets.
+    float lo[3] = {px[0], py[0], pz[0]}, hi[3] = {px[0], py[0], pz[0]};
+    for (std::size_t k = 1; k < m; ++k) {
+        lo[0] = std::min(lo[0], px[k]);
+        hi[0] = std::max(hi[0], px[k]);
+        lo[1] = std::min(lo[1], py[k]);
+        hi[1] = std::max(hi[1], py[k]);
+        lo[2] = std::min(lo[2], pz[k]);
+        hi[2] = std::max(hi[2], pz[k]);
+    }
+    std::vector<TreeSource>& L = s.mono;
+    std::vector<TreeDipole>& D = s.dip;
+    L.clear();
+    D.clear();
+    std::size_t originals = 0;
+    auto pushSources = [&](std::uint32_t b, std::uint32_t count) {
+        L.insert(L.end(), sorted.begin() + b, sorted.begin() + b + count);
+        originals += count;
+    };
+    // Decides one cell: used whole, given as its sources, or opened (pushed on the stack).
+    auto visit = [&](std::uint32_t g) {
+        const TreeNode& c = nodes[g];
+        const std::uint32_t count = c.Count();
+        if (count == 1) {  // one source: the cell is that source exactly
+            L.push_back(payload[g]);
+            return;
+        }
+        const float e0 = std::max(std::max(lo[0] - c.cx, c.cx - hi[0]), 0.0f);
+        const float e1 = std::max(std::max(lo[1] - c.cy, c.cy - hi[1]), 0.0f);
+        const float e2 = std::max(std::max(lo[2] - c.cz, c.cz - hi[2]), 0.0f);
+        const float d2 = e0 * e0 + e1 * e1 + e2 * e2;
+        if (c.size2 < theta2 * d2 && c.bmax2 < d2) {
+            if (dipole)
+                D.push_back(dipoles[g]);
+            else
+                L.push_back(payload[g]);
+        } else if (c.Kids() == 0) {
+            if (original)
+                pushSources(c.sbeg, count);
+            else
+                L.push_back(payload[g]);
+        } else if (original && count <= kDirectMax) {
+            pushSources(c.sbeg, count);
+        } else {
+            __builtin_prefetch(&nodes[c.first]);  // the children are read when this cell is popped
+            s.stack.push_back(g);
+        }
+    };
+    s.stack.clear();
+    visit(0);
+    while (!s.stack.empty()) {
+        const TreeNode& c = nodes[s.stack.back()];
+        s.stack.pop_back();
+        for (std::uint32_t ch = c.first, end = c.first + c.Kids(); ch < end; ++ch) visit(ch);
+    }
+    // Outliers of the grid fit: always summed directly.
+    if (inside < sorted.size()) pushSources(std::uint32_t(inside), std::uint32_t(sorted.size() - inside));
+
+    for (std::size_t k0 = 0; k0 < m; k0 += kLanes) {
+        MonoBlock16(L.data(), L.size(), px + k0, py + k0, pz + k0, ox + k0, oy + k0, oz + k0);
+        if (!D.empty()) DipoleBlock16(D.data(), D.size(), px + k0, py + k0, pz + k0, ox + k0, oy + k0, oz + k0);
+    }
+    s.statMono += L.size();
+    s.statDip += D.size();
+    s.statOrig += originals;
+}
+
+void TreeCode::Query(float theta, const Vec3Array& targets, Vec3Array* u) const {
+    const std::size_t m = targets.size();
+    u->resize(m);
+    stats = TreeStats{};
+    if (m == 0) return;
+    if (sorted.empty()) {
+        u->assign(m, 0.0f);
+        return;
+    }
+    // 1. Sort the targets by leaf cell so that blocks are compact (targets beyond the grid sort last).
+    tkey.resize(m);
+    tidx.resize(m);
+    ParallelChunks(m, 4096, [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i) {
+            tkey[i] = geom.Key(targets.x[i], targets.y[i], targets.z[i]);
+            tidx[i] = std::uint32_t(i);
+        }
+    });
+    RadixSortKeys(tkey, tidx, tkeyTmp, tidxTmp, thist, 3 * geom.depth);
+    // 2. Blocks: for the first target not yet in a block, the smallest cell of the target pyramid whose
+    // remaining targets number at least kBlock (or all that are left) is cut into equal runs of at most
+    // kBlock consecutive targets, so that blocks are compact and full whatever the target density.
+    blockStart.clear();
+    for (std::size_t i = 0; i < m;) {
+        std::size_t end = m;
+        if (tkey[i] != kOutsideKey)  // beyond the grid: plain runs of the remaining targets
+            for (int l = 0; l <= geom.depth; ++l) {
+                const std::uint64_t k = tkey[i] >> (3 * l);
+                std::size_t e = i + 1;
+                while (e < m && e - i < kBlock && (tkey[e] >> (3 * l)) == k) ++e;
+                if (e - i == kBlock) {  // this cell still holds >= kBlock targets from i: find its end
+                    while (e < m && (tkey[e] >> (3 * l)) == k) ++e;
+                    end = e;
+                    break;
+                }
+                if (e == m || l == geom.depth) {
+                    end = e;
+                    break;
+                }
+            }
+        const std::size_t n = end - i, parts = (n + kBlock - 1) / kBlock;
+        for (std::size_t p = 0; p < parts; ++p) blockStart.push_back(std::uint32_t(i + p * n / parts));
+        i = end;
+    }
+    blockStart.push_back(std::uint32_t(m));
+    const std::size_t blocks = blockStart.size() - 1;
+    const float theta2 = theta * theta;
+    const bool original = leaf == LeafMode::Original || theta <= 0.0f;
+    for (TreeScratch& s : scratch) s.statMono = s.statDip = s.statOrig = 0;
+    // 3. Walk and sum, parallel over fixed chunks of blocks; each block writes only its own targets.
+    ParallelChunks(blocks, 4, [&](std::size_t b, std::size_t e) {
+        TreeScratch& s = scratch.local();
+        alignas(64) float px[kBlock], py[kBlock], pz[kBlock], ox[kBlock], oy[kBlock], oz[kBlock];
+        for (std::size_t blk = b; blk < e; ++blk) {
+            const std::size_t t0 = blockStart[blk], cnt = blockStart[blk + 1] - t0;
+            for (std::size_t k = 0; k < kBlock; ++k) {
+                // Padded to whole SIMD blocks with copies of the last target (results discarded).
+                const std::uint32_t t = tidx[t0 + std::min(k, cnt - 1)];
+                px[k] = targets.x[t];
+                py[k] = targets.y[t];
+                pz[k] = targets.z[t];
+                ox[k] = oy[k] = oz[k] = 0.0f;
+            }
+            WalkBlock(s, px, py, pz, cnt, theta2, original, ox, oy, oz);
+            for (std::size_t k = 0; k < cnt; ++k) {
+                const std::uint32_t t = tidx[t0 + k];
+                u->x[t] = ox[k];
+                u->y[t] = oy[k];
+                u->z[t] = oz[k];
+            }
+        }
+    });
+    stats.blocks = blocks;
+    for (const TreeScratch& s : scratch) {
+        stats.monopoles += s.statMono;
+        stats.dipoles += s.statDip;
+        stats.originals += s.statOrig;
+    }
+}
+
+}  // namespace vorton::detail
