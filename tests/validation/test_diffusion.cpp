@@ -132,6 +132,7 @@ void RunBlob(bool heat, const char* name) {
     EXPECT_NEAR(fmax / analytic, 1.0, 0.03);
     // Conservation of the diffused total (the exchange is antisymmetric): round-off only.
     const double drift = std::fabs(m1.total - m0.total) / std::fabs(m0.total);
+    test::ReportValidation(std::string("pse_blob_total_drift_") + (heat ? "heat" : "vorticity"), 0.0, drift, 1e-6);
     EXPECT_LT(drift, 1e-6);
 }
 

@@ -235,3 +235,36 @@ TEST(Stretching, LimitInStagePreventsOverAmplification) {
         }
     }
 }
+
+// In a whole simulation: a ring without mollification (core = vorton radius, under-resolved) is unstable
+// under stretching. Without the cap the vorticity overflows (non-finite, reported after stage
+// 'stretching', measured at step 138); with stretchLimit = 0.1 the run stays finite and the enstrophy
+// bounded (measured 6.5x the initial value after 150 steps; a healthy mollified ring changes |omega| by at
+// most 5.4 % per step at dt = 1/30, so a 0.1 cap leaves it alone).
+TEST(Stretching, LimitPreventsBlowUpOfUnderResolvedRing) {
+    auto run = [](float limit, double* growth) {
+        Settings s = test::BasicSettings(VelocityMethod::DirectVortons, 2);
+        s.stretching = true;
+        s.mollify = 0.0f;
+        s.stretchLimit = limit;
+        auto sim = test::MakeSim(s, test::StandardRing(1000));
+        const double e0 = sim->ComputeDiagnostics().enstrophy;
+        for (int i = 0; i < 150; ++i) {
+            const StepStatus st = sim->Step(1.0f / 30.0f);
+            if (!st.ok()) {
+                EXPECT_NE(st.status.message.find("stretching"), std::string::npos) << st.status.message;
+                *growth = INFINITY;
+                return;
+            }
+        }
+        *growth = sim->ComputeDiagnostics().enstrophy / e0;
+    };
+    double off = 0, on = 0;
+    run(0.0f, &off);
+    run(0.1f, &on);
+    std::printf("enstrophy growth over 150 steps: cap off %g, cap 0.1 %g\n", off, on);
+    // Printed as relative change from 1 (no growth): growth < 20 means error < 19.
+    test::ReportValidation("stretch_limit_enstrophy_growth_underresolved_ring", 1.0, on, 19.0);
+    EXPECT_GT(off, 1e6);  // blow-up (or non-finite)
+    EXPECT_LT(on, 20.0);
+}
