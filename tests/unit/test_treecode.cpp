@@ -86,7 +86,7 @@ std::vector<double> AsDouble(const Vec3Array& u) {
     return r;
 }
 
-Vec3Array Tree(const TreeSetup& s, LeafMode leaf, float theta, const Vec3Array& targets, bool dipole = true) {
+Vec3Array Tree(const TreeSetup& s, LeafMode leaf, float theta, const Vec3Array& targets, bool dipole = false) {
     auto tree = CreateTreeCode();
     SetTreeDipole(*tree, dipole);
     BuildTree(*tree, s.src, s.grid, leaf);
@@ -118,29 +118,36 @@ TEST(TreeCode, ThetaZeroReproducesDirectSummation) {
 
 TEST(TreeCode, ErrorFallsMonotonicallyAsThetaTightens) {
     // Ring of 4000 vortons, core L = 2 (the default), error against the double direct sum at the vortons
-    // and at the grid nodes. Measured (rel rms, vortons / nodes): theta 1: 1.6 % / 2.0 %, 0.5: 0.21 % /
-    // 0.53 %, 0.15: 0.024 % / 0.035 %; the bounds leave about 2x margin.
+    // and at the grid nodes. Measured (rel rms, vortons / nodes, default tree without dipole): theta 1:
+    // 1.5 % / 2.3 %, 0.5: 0.33 % / 0.66 %, 0.15: 0.034 % / 0.078 %; with the dipole correction 0.21 % /
+    // 0.53 % at 0.5. The bounds leave about 2x margin.
     const auto ring = test::StandardRing(4000);
     const TreeSetup s = MakeTreeSetup(ring, 2.0f);
     const std::vector<double> refV = Reference(s.src, s.pos), refN = Reference(s.src, s.nodes);
     const float thetas[] = {1.0f, 0.7f, 0.5f, 0.3f, 0.15f};
-    for (LeafMode leaf : {LeafMode::Original, LeafMode::Super}) {
+    struct Variant {
+        LeafMode leaf;
+        bool dipole;
+    };
+    for (const Variant& v : {Variant{LeafMode::Original, false}, Variant{LeafMode::Super, false},
+                             Variant{LeafMode::Original, true}}) {
         double prevV = 1e30, prevN = 1e30;
         for (float th : thetas) {
-            const double eV = RelRms(Tree(s, leaf, th, s.pos), refV);
-            const double eN = RelRms(Tree(s, leaf, th, s.nodes), refN);
-            std::printf("leaf=%s theta=%.2f: rel rms at vortons %.4g, at nodes %.4g\n", ToString(leaf), th, eV, eN);
+            const double eV = RelRms(Tree(s, v.leaf, th, s.pos, v.dipole), refV);
+            const double eN = RelRms(Tree(s, v.leaf, th, s.nodes, v.dipole), refN);
+            std::printf("leaf=%s dipole=%d theta=%.2f: rel rms at vortons %.4g, at nodes %.4g\n", ToString(v.leaf),
+                        int(v.dipole), th, eV, eN);
             EXPECT_LT(eV, prevV) << "theta " << th;
             EXPECT_LT(eN, prevN) << "theta " << th;
             prevV = eV;
             prevN = eN;
             if (th == 0.5f) {
-                EXPECT_LT(eV, 0.005);
-                EXPECT_LT(eN, 0.01);
+                EXPECT_LT(eV, 0.007);
+                EXPECT_LT(eN, 0.013);
             }
             if (th == 0.15f) {
-                EXPECT_LT(eV, 5e-4);
-                EXPECT_LT(eN, 7e-4);
+                EXPECT_LT(eV, 7e-4);
+                EXPECT_LT(eN, 1.6e-3);
             }
         }
     }
@@ -251,7 +258,7 @@ TEST(TreeCode, OutlierSourcesOutsideTheGridAreSummedExactly) {
 TEST(TreeCode, PlanarSourcesOnACollapsedAxis) {
     // A vortex sheet in z = 0: the grid collapses z, the pyramid halves x and y only. On the sheet the
     // velocity is a near-cancelling sum, so the relative error at theta 0.5 is larger than for the ring
-    // (measured 2.6 %); bound 5 %.
+    // (measured 1.5 %); bound 3 %.
     Vec3Array pos, vort;
     for (int j = 0; j < 40; ++j)
         for (int i = 0; i < 40; ++i) {
@@ -271,7 +278,7 @@ TEST(TreeCode, PlanarSourcesOnACollapsedAxis) {
     const double e5 = RelRms(Tree(s, LeafMode::Original, 0.5f, t), ref);
     std::printf("planar: theta 0 %.3g, theta 0.5 %.3g\n", e0, e5);
     EXPECT_LE(e0, 1e-5);
-    EXPECT_LT(e5, 0.05);
+    EXPECT_LT(e5, 0.03);
 }
 
 TEST(TreeCode, BitIdenticalForAnyThreadCount) {
