@@ -251,7 +251,7 @@ int RunCompare(const Options& o) {
         jerkScale = std::max(jerkScale, Percentile95(r.jerk));
     }
     jerkScale = NiceCeil(1.1 * jerkScale);
-    const Box box = pts[0].empty() ? ParticleBounds(*runs[0].sim, false) : RobustBounds(pts);
+    const Box box = pts[0].empty() ? ParticleBounds(*runs[0].sim, false, true) : RobustBounds(pts);
     constexpr float kFov = 40.0f, kPitch = 12.0f;
     render::Camera cam = render::FrameBounds(box.min, box.max, kFov, 235.0f, kPitch);
     // Leave the top ~10 % for the label and the bottom ~22 % for the jerk strip: back off so the

@@ -9,13 +9,6 @@
 #include <system_error>
 #include <unistd.h>
 
-// Rigid bodies (vorton/body.h) are drawn and framed once the library has them.
-#if __has_include("vorton/body.h")
-#define VORTON_DEMO_HAVE_BODIES 1
-#else
-#define VORTON_DEMO_HAVE_BODIES 0
-#endif
-
 namespace vorton::demo {
 
 namespace fs = std::filesystem;
@@ -63,14 +56,10 @@ Box RobustBounds(std::vector<float> (&v)[3]) {
     return b;
 }
 
-Box ParticleBounds(const Simulation& sim, bool includeTracers) {
+Box ParticleBounds(const Simulation& sim, bool includeTracers, bool includeBodies) {
     const Vec3Span vp = sim.VortonPositions();
     const Vec3Span tp = includeTracers ? sim.TracerPositions() : Vec3Span{};
-#if VORTON_DEMO_HAVE_BODIES
-    const Span<const BodyInfo> bodies = sim.Bodies();
-#else
-    const std::vector<int> bodies;
-#endif
+    const Span<const BodyInfo> bodies = includeBodies ? sim.Bodies() : Span<const BodyInfo>{};
     std::vector<float> v[3];
     for (int a = 0; a < 3; ++a) {
         const Span<const float>& ca = a == 0 ? vp.x : a == 1 ? vp.y : vp.z;
@@ -87,7 +76,6 @@ Box ParticleBounds(const Simulation& sim, bool includeTracers) {
         return b;
     }
     Box box = RobustBounds(v);
-#if VORTON_DEMO_HAVE_BODIES
     // Bodies are always in view (a few points would not move a quantile): their bounding spheres.
     for (const BodyInfo& b : bodies) {
         const BodyDesc& d = b.desc;
@@ -103,7 +91,6 @@ Box ParticleBounds(const Simulation& sim, bool includeTracers) {
             box.max[a] = std::max(box.max[a], c[a] + 1.5f * r);
         }
     }
-#endif
     return box;
 }
 
@@ -241,7 +228,6 @@ render::FrameInput MakeFrameInput(const Simulation& sim, const Box& bounds) {
     in.fuel = scalar(ts.fuel);
     in.flame = scalar(ts.flame);
     in.smoke = scalar(ts.smoke);
-#if VORTON_DEMO_HAVE_BODIES
     for (const BodyInfo& b : sim.Bodies()) {
         const BodyDesc& d = b.desc;
         render::Body rb;
@@ -259,7 +245,6 @@ render::FrameInput MakeFrameInput(const Simulation& sim, const Box& bounds) {
         rb.orientation[3] = d.orientation.z;
         in.bodies.push_back(rb);
     }
-#endif
     std::copy(bounds.min, bounds.min + 3, in.boundsMin);
     std::copy(bounds.max, bounds.max + 3, in.boundsMax);
     return in;
@@ -369,11 +354,17 @@ std::unique_ptr<FrameRecorder> FrameRecorder::Create(const Config& config, Statu
     constexpr float kHotRange = 900.0f;
     o.temperatureMin = config.ambientTemperature;
     o.temperatureMax = config.ambientTemperature + kHotRange;
+    // Unburnt fuel glows faintly blue; at full weight it turns the base of a flame pink.
+    o.fuelMax = 3.0f;
     return r;
 }
 
 Status FrameRecorder::Begin(const Simulation& sim, FrameDir& dir) {
-    mView.Reset(ParticleBounds(sim, true));
+    // Dense tracer clouds saturate at full alpha and lose their structure: fade points as the count
+    // grows beyond ~1 per 40 pixels (8000 tracers in 640x480 keep 0.8).
+    const double perPixel = double(sim.TracerCount()) / (double(mConfig.width) * mConfig.height);
+    mOptions.tracerAlpha = float(std::clamp(0.8 * std::sqrt(0.026 / std::max(perPixel, 1e-9)), 0.35, 0.8));
+    mView.Reset(ParticleBounds(sim, true, true));
     mFrame = 0;
     mRenderer->ResetHistory();
     Track(sim);
@@ -381,7 +372,7 @@ Status FrameRecorder::Begin(const Simulation& sim, FrameDir& dir) {
 }
 
 Status FrameRecorder::AfterStep(const Simulation& sim, int stepsDone, FrameDir& dir) {
-    mView.Update(ParticleBounds(sim, true));
+    mView.Update(ParticleBounds(sim, true, false));
     Track(sim);  // Path lines sample every step, frames are rendered every `every` steps.
     if (stepsDone % mConfig.every != 0) return {};
     return RenderAndWrite(sim, stepsDone, dir);
@@ -433,10 +424,11 @@ Status FrameRecorder::RenderAndWrite(const Simulation& sim, int stepsDone, Frame
         base, mConfig.orbit ? render::CameraMode::Orbit : render::CameraMode::Fixed, mFrame, kOrbitDegPerFrame);
     char text[160];
     std::snprintf(text, sizeof text, "step %d/%d  t=%.2f s", stepsDone, mConfig.totalSteps, sim.Time());
-    // The caption goes first when it fits the frame's width.
-    const std::string full = mConfig.caption + "  " + text;
+    // Caption and step on one line if they fit the frame's width, else on two, else the step alone.
     const int room = mConfig.width - 8 * mOptions.textScale;
-    mOptions.overlayText = render::TextWidth(full, mOptions.textScale) <= room ? full : std::string(text);
+    auto fits = [&](const std::string& t) { return render::TextWidth(t, mOptions.textScale) <= room; };
+    const std::string one = mConfig.caption + "  " + text;
+    mOptions.overlayText = fits(one) ? one : fits(mConfig.caption) ? mConfig.caption + "\n" + text : std::string(text);
     const render::Image img = mRenderer->Render(in, cam, mOptions);
     if (img.empty()) return {StatusCode::IoError, "rendering frame " + std::to_string(mFrame) + " failed: " +
                                                       mRenderer->LastError()};

@@ -25,16 +25,17 @@ struct Box {
 
 /// Robust extent of the particles: per axis the 0.2 % and 99.8 % quantiles over vortons and tracers
 /// (so a few particles flung far away do not zoom the camera out), padded by 5 % of the largest
-/// extent, with every side at least 10 % of the largest extent (flat scenes stay visible), then grown
-/// to hold every body with a margin. `includeTracers` = false uses the vortons (and bodies) only.
-/// Deterministic: quantiles are order statistics. Box::empty when there is nothing at all.
-Box ParticleBounds(const Simulation& sim, bool includeTracers);
+/// extent, with every side at least 10 % of the largest extent (flat scenes stay visible), and with
+/// `includeBodies` grown to hold every body with a margin. `includeTracers` = false uses the vortons
+/// only. Deterministic: quantiles are order statistics. Box::empty when there is nothing at all.
+Box ParticleBounds(const Simulation& sim, bool includeTracers, bool includeBodies);
 /// The same rule for arbitrary points given per axis (the vectors are reordered).
 Box RobustBounds(std::vector<float> (&coords)[3]);
 
-/// The box the camera frames. Starts at the scene's initial bounds (or, for a scene that starts empty,
-/// at the first non-empty bounds); each Update() grows a target box
-/// to cover the particles' current robust bounds (it never shrinks, so the view does not jitter), and
+/// The box the camera frames. Starts at the scene's initial bounds, bodies included (or, for a scene
+/// that starts empty, at the first non-empty bounds); each Update() grows a target box
+/// to cover the particles' current robust bounds (it never shrinks, so the view does not jitter; bodies
+/// do not grow it, so a projectile may leave the picture while its wake stays framed), and
 /// the framed box eases towards the target by a fixed fraction per step. A pure function of the
 /// sequence of states, hence deterministic for any thread count.
 class ViewBounds {

@@ -14,7 +14,8 @@
 
 namespace vorton::demo {
 
-const char* DefaultScene() { return "ring"; }
+// The seed's start-up scene (SPEC §10): a spinning ball shot through a slab of seed vortons and tracers.
+const char* DefaultScene() { return "projectile"; }
 
 int AutoEvery(int steps) {
     // About 150 frames at most: a few seconds of video, and the default run stays quick.

@@ -92,6 +92,18 @@ long DifferingPixels(const render::Image& img, int x0, int w, int dx, int y0, in
     return n;
 }
 
+// Pixels in the fire palette's flame colours: red well above green and blue. The ring's orange vorton
+// path lines (1, 0.75, 0.45) stay below the margin (r - g <= 64) and blue tracers far below; only the
+// red x axis of the guides counts (17 pixels in the 200x150 ring frame).
+long FlamePixels(const render::Image& img) {
+    long n = 0;
+    for (std::size_t i = 0; i + 3 < img.rgba.size(); i += 4) {
+        const int r = img.rgba[i], g = img.rgba[i + 1], b = img.rgba[i + 2];
+        n += r > 120 && r > g + 80 && r > b + 80;
+    }
+    return n;
+}
+
 TEST(DemoRender, RingFrameIsAPictureOfTheRequestedSize) {
     const std::string dir = Scratch("ring");
     // Without --quiet: the demo says where the frames went.
@@ -104,13 +116,14 @@ TEST(DemoRender, RingFrameIsAPictureOfTheRequestedSize) {
     const render::Image img = Load(dir + "/frame_00002.png");
     ASSERT_EQ(img.width, 200);
     ASSERT_EQ(img.height, 150);
+    std::printf("ring frame: %ld flame-coloured pixels (the red x axis)\n", FlamePixels(img));
     const double v = render::PixelVariance(img);
     const double blank = BlankVariance(200, 150);
     std::printf("luminance variance: ring frame %.1f, blank frame (background + guides) %.1f, uniform 0\n", v,
                 blank);
-    // Bound: measured 1.23e3 for this frame against 89 for the blank one (gradient and guide lines
-    // alone), a ratio of 14. 4x blank is under a third of the real picture and 4x what a frame
-    // without its particles reaches; a uniform background has variance 0.
+    // Bound: measured 1.2e3-1.4e3 for this frame (as the physics evolved) against 89 for the blank one
+    // (gradient and guide lines alone), a ratio of 14-16. 4x blank is under a third of the real
+    // picture and 4x what a frame without its particles reaches; a uniform background has variance 0.
     EXPECT_GT(v, 4.0 * blank);
     EXPECT_GT(blank, 10.0);
     fs::remove_all(dir);
@@ -133,6 +146,30 @@ TEST(DemoRender, DecodedPixelsAreIdenticalFor1_2_4Threads) {
         EXPECT_EQ(hashes[1][f], hashes[0][f]) << "frame " << f << ": 2 threads vs 1";
         EXPECT_EQ(hashes[2][f], hashes[0][f]) << "frame " << f << ": 4 threads vs 1";
     }
+}
+
+TEST(DemoRender, EmitterFireAndBodyScenePixelsAreIdenticalFor1And2Threads) {
+    // fire-lifts-ball: emitters (particles born and killed, so path lines follow them by identity),
+    // combustion (tracers in the fire palette) and a dynamic ball.
+    std::vector<uint64_t> hashes;
+    for (int t : {1, 2}) {
+        const std::string dir = Scratch("fire" + std::to_string(t));
+        const test::CliResult r = test::RunCli("--scene fire-lifts-ball --steps 30 --every 15 --size 200x150 --quiet "
+                                               "--threads " + std::to_string(t) + " --frames " + dir);
+        ASSERT_EQ(r.exitCode, 0) << r.err;
+        ASSERT_EQ(Listing(dir).size(), 3u);
+        const render::Image img = Load(dir + "/frame_00002.png");
+        hashes.push_back(render::HashPixels(img));
+        if (t == 1) {
+            const long flame = FlamePixels(img);
+            std::printf("fire-lifts-ball: %ld flame-coloured pixels of %d\n", flame, img.width * img.height);
+            // Bound: measured 259. Without the tracer scalars (blue tracers) only the red x axis would
+            // count, 17 pixels in the ring frame of the same size; 100 is 6x that and 0.4x the flame.
+            EXPECT_GT(flame, 100);
+        }
+        fs::remove_all(dir);
+    }
+    EXPECT_EQ(hashes[1], hashes[0]) << "2 threads vs 1";
 }
 
 TEST(DemoRender, CompareWritesOneImageWhosePanelsDiffer) {
