@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 // Treecode query (SPEC §3): velocity at targets from the pyramid built in treecode.cpp.
 //
-// Targets are sorted by the Morton key of their leaf cell and grouped into blocks: the largest cells of that
-// target pyramid holding at most kBlock targets. For each block the tree is walked from the root; a cell is used
-// whole when
+// Targets are sorted by the Morton key of their leaf cell and cut into compact blocks of at most kBlock
+// targets (equal runs of a cell of that target pyramid). For each block the tree is walked from the root;
+// a cell is used whole when
 //   size < theta * d  and  bmax < d,
 // where size is the longest side of the box of the cell's sources, bmax the radius of that box about the
 // centroid c and d the distance from c to the box of the block's targets (<= the distance to each target,
@@ -29,7 +29,8 @@ namespace vorton::detail {
 
 namespace {
 
-constexpr std::size_t kBlock = 128;       // Targets per block (a multiple of the 16 SIMD lanes).
+constexpr std::size_t kBlock = 128;      // Targets per block (a multiple of the 16 SIMD lanes); measured best
+                                         // of 32..256 on the ring (walk cost vs list length).
 constexpr std::uint32_t kDirectMax = 8;  // Original leaves: cells with this few sources are not opened.
 constexpr int kLanes = 16;
 
