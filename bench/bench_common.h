@@ -12,5 +12,7 @@ int RunDirect(bool quick);
 int RunSpeedError(bool quick, const std::string& csvPath);
 /// jerk: jerk over time per method and per mollification length (seed Figures 9 and 10).
 int RunJerkSeries(bool quick, const std::string& csvPath);
+/// perf: ratios against the machine (FLOP peak, copy bandwidth, 2-thread speed-up) and ms/step loads.
+int RunPerf(bool quick);
 
 }  // namespace vorton::bench

@@ -3,6 +3,7 @@
 //   direct (default)            direct methods at N = 1k, 4k, 16k and 1, 2 threads
 //   speed-error [--quick] [--csv FILE]   every method/setting: cost against velocity error and jerk
 //   jerk [--quick] [--csv FILE]          jerk over time per method and per L (seed Figures 9, 10)
+//   perf [--quick]                        machine ratios and ms/step of the reference and scale loads
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -26,6 +27,7 @@ int main(int argc, char** argv) {
     if (cmd == "direct") return RunDirect(quick);
     if (cmd == "speed-error") return RunSpeedError(quick, csv);
     if (cmd == "jerk") return RunJerkSeries(quick, csv);
-    std::fprintf(stderr, "vorton-bench: %s: unknown subcommand (direct, speed-error, jerk)\n", cmd.c_str());
+    if (cmd == "perf") return RunPerf(quick);
+    std::fprintf(stderr, "vorton-bench: %s: unknown subcommand (direct, speed-error, jerk, perf)\n", cmd.c_str());
     return 2;
 }

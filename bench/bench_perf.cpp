@@ -1,0 +1,234 @@
+// SPDX-License-Identifier: MIT
+// vorton-bench perf: ratios against this machine's own limits, each measured in the same run (issue 8):
+//   direct_flops_fraction_of_peak  direct-kernel FLOP rate / add+mul peak (a throughput loop below)
+//   tracer_bandwidth_fraction      tracer advection bytes/s / large-memcpy bandwidth
+//   speedup_2_threads              whole-step 1-thread / 2-thread time on the reference load
+//   ms_step_*                      ms per step of the reference and scale loads (tree-grid, mollify 2)
+//   bytes_per_vorton/_tracer       particle storage per particle (capacity, without render history)
+// CSV: metric,value,unit,target
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+#include "bench_common.h"
+#include "core/simulation_impl.h"
+#include "vorton/vorton.h"
+
+namespace vorton::bench {
+
+namespace {
+
+double Now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+// Peak add+mul throughput: 16 independent accumulator vectors, x = x * m + a (a separate mul and add: the
+// library is built without FMA contraction, so this is the peak its kernels can reach). GCC vector types
+// keep the accumulators in registers; target_clones picks the widest ISA as for the direct kernel.
+typedef float V16 __attribute__((vector_size(64)));
+__attribute__((target_clones("avx512f", "avx2", "default"))) double PeakLoop(long iterations, float* sink) {
+    constexpr int kAcc = 16, kLanes = 16;
+    V16 x0 = {}, x1, x2, x3, x4, x5, x6, x7, x8, x9, x10, x11, x12, x13, x14, x15;
+    for (int l = 0; l < kLanes; ++l) x0[l] = 1.0f + 0.001f * l;
+    x1 = x0 * 1.01f; x2 = x0 * 1.02f; x3 = x0 * 1.03f; x4 = x0 * 1.04f; x5 = x0 * 1.05f; x6 = x0 * 1.06f;
+    x7 = x0 * 1.07f; x8 = x0 * 1.08f; x9 = x0 * 1.09f; x10 = x0 * 1.1f; x11 = x0 * 1.11f; x12 = x0 * 1.12f;
+    x13 = x0 * 1.13f; x14 = x0 * 1.14f; x15 = x0 * 1.15f;
+    const float m = 0.99999f, add = 1e-6f;
+    for (long it = 0; it < iterations; ++it) {
+#define VORTON_STEP(v) v = v * m + add;
+        VORTON_STEP(x0) VORTON_STEP(x1) VORTON_STEP(x2) VORTON_STEP(x3) VORTON_STEP(x4) VORTON_STEP(x5)
+        VORTON_STEP(x6) VORTON_STEP(x7) VORTON_STEP(x8) VORTON_STEP(x9) VORTON_STEP(x10) VORTON_STEP(x11)
+        VORTON_STEP(x12) VORTON_STEP(x13) VORTON_STEP(x14) VORTON_STEP(x15)
+#undef VORTON_STEP
+    }
+    const V16 sum = x0 + x1 + x2 + x3 + x4 + x5 + x6 + x7 + x8 + x9 + x10 + x11 + x12 + x13 + x14 + x15;
+    float s = 0;
+    for (int l = 0; l < kLanes; ++l) s += sum[l];
+    *sink = s;
+    return 2.0 * kAcc * kLanes * double(iterations);  // flops
+}
+
+double PeakFlops() {
+    float sink = 0;
+    PeakLoop(1000000, &sink);  // warm-up
+    double best = 0;
+    for (int r = 0; r < 3; ++r) {
+        const double t0 = Now();
+        const double flops = PeakLoop(20000000, &sink);
+        best = std::max(best, flops / (Now() - t0));
+    }
+    return best;
+}
+
+double CopyBandwidth() {
+    const std::size_t bytes = std::size_t(256) << 20;  // 256 MiB: far beyond the caches
+    std::vector<char> a(bytes, 1), b(bytes, 2);
+    double best = 0;
+    for (int r = 0; r < 3; ++r) {
+        const double t0 = Now();
+        std::memcpy(b.data(), a.data(), bytes);
+        best = std::max(best, 2.0 * double(bytes) / (Now() - t0));  // read + write
+    }
+    return best + 0.0 * b[bytes / 2];
+}
+
+std::unique_ptr<Simulation> Ring(int vortons, int tracers, int threads, bool fireBodies) {
+    Settings s;
+    s.velocityMethod = VelocityMethod::TreeGrid;
+    s.mollify = 2.0f;
+    s.threads = threads;
+    s.viscosity = 0.01f;
+    s.stretching = true;
+    s.trackJerk = false;
+    if (fireBodies) {
+        s.heat = true;
+        s.buoyancy = true;
+        s.combustion = true;
+    }
+    RingDesc ring;
+    ring.count = vortons;
+    std::vector<VortonDesc> v;
+    MakeRing(ring, s.ambientTemperature, &v);
+    if (fireBodies)
+        for (auto& d : v) {
+            d.fuel = 0.5f;
+            d.temperature = 600.0f;
+        }
+    std::vector<Vec3> t;
+    MakeTracerBox({-1.5f, -1.5f, -0.5f}, {1.5f, 1.5f, 0.5f}, tracers, &t);
+    Status st;
+    auto sim = Simulation::Create(s, &st);
+    if (!sim) {
+        std::fprintf(stderr, "vorton-bench: %s\n", st.message.c_str());
+        return nullptr;
+    }
+    sim->AddVortons(v);
+    sim->AddTracers(t);
+    if (fireBodies)
+        for (float x : {-0.6f, 0.6f}) {
+            BodyDesc b;
+            b.position = {x, 0.0f, 0.5f};
+            b.radius = 0.2f;
+            b.mass = 0.05f;
+            sim->AddBody(b);
+        }
+    return sim;
+}
+
+// Mean ms per step over `steps` after `warm` warm-up steps; optionally accumulates the phase times.
+double MsPerStep(Simulation& sim, int warm, int steps, PhaseTimes* phases = nullptr) {
+    for (int k = 0; k < warm; ++k) sim.Step(1.0f / 30.0f);
+    double total = 0;
+    for (int k = 0; k < steps; ++k) {
+        const double t0 = Now();
+        sim.Step(1.0f / 30.0f);
+        total += Now() - t0;
+        if (phases)
+            for (int p = 0; p < PhaseTimes::kCount; ++p) phases->ms[p] += sim.LastPhaseTimes().ms[p] / steps;
+    }
+    return 1e3 * total / steps;
+}
+
+void Row(const char* metric, double value, const char* unit, const char* target) {
+    std::printf("%s,%.6g,%s,%s\n", metric, value, unit, target);
+    std::fflush(stdout);
+}
+
+}  // namespace
+
+int RunPerf(bool quick) {
+    std::printf("metric,value,unit,target\n");
+    const int steps = quick ? 5 : 20;
+
+    // 1. Direct kernel against the add/mul peak (same run, same core count: 1 thread each).
+    const double peak = PeakFlops();
+    {
+        Settings s;
+        s.velocityMethod = VelocityMethod::DirectVortons;
+        s.threads = 1;
+        s.viscosity = 0;
+        s.stretching = false;
+        s.trackJerk = false;
+        RingDesc ring;
+        ring.count = 8000;
+        std::vector<VortonDesc> v;
+        MakeRing(ring, 300, &v);
+        Status st;
+        auto sim = Simulation::Create(s, &st);
+        sim->AddVortons(v);
+        PhaseTimes ph;
+        MsPerStep(*sim, 1, quick ? 2 : 5, &ph);
+        // 26 flops per interaction: 3 sub, 3 mul + 2 add (d^2), sqrt, mul, div, 6 mul + 3 sub (cross),
+        // 3 mul (x K), 3 add (accumulate); the core test and select are not counted.
+        const double inter = double(v.size()) * double(v.size());
+        const double flops = 26.0 * inter / (ph.ms[kPhaseVelocity] * 1e-3);
+        std::printf("# peak add/mul %.3g GFLOP/s per core, direct kernel %.3g GFLOP/s (%.3g interactions/s)\n",
+                    peak * 1e-9, flops * 1e-9, inter / (ph.ms[kPhaseVelocity] * 1e-3));
+        Row("direct_flops_fraction_of_peak", flops / peak, "ratio", ">=0.25");
+    }
+
+    // 2. Tracer advection (x += u dt over SoA arrays: 36 bytes moved per tracer) against memcpy.
+    {
+        const double bw = CopyBandwidth();
+        auto sim = Ring(1000, quick ? 500000 : 1000000, 1, false);
+        PhaseTimes ph;
+        MsPerStep(*sim, 1, steps, &ph);
+        const double bytes = 36.0 * double(sim->TracerCount());
+        const double rate = bytes / (ph.ms[kPhaseAdvectTracers] * 1e-3);
+        std::printf("# memcpy %.3g GB/s, tracer advection %.3g GB/s (1 thread)\n", bw * 1e-9, rate * 1e-9);
+        Row("tracer_bandwidth_fraction", rate / bw, "ratio", ">=0.5");
+    }
+
+    // 3. Reference load (the article sample's ring: ~1000 vortons + 256 000 tracers), 1 and 2 threads.
+    double ms1 = 0, ms2 = 0;
+    {
+        auto sim1 = Ring(1000, 256000, 1, false);
+        ms1 = MsPerStep(*sim1, 2, steps);
+        auto sim2 = Ring(1000, 256000, 2, false);
+        PhaseTimes ph;
+        ms2 = MsPerStep(*sim2, 2, steps, &ph);
+        std::printf("# reference load phases (2 threads):");
+        for (int p = 0; p < PhaseTimes::kCount; ++p) std::printf(" %s=%.2f", PhaseTimes::Name(p), ph.ms[p]);
+        std::printf("\n");
+        Row("speedup_2_threads", ms1 / ms2, "ratio", ">=1.7");
+        Row("ms_step_reference_load", ms2, "ms", "<=6");
+    }
+    {
+        auto sim = Ring(1000, 256000, 2, true);
+        PhaseTimes ph;
+        Row("ms_step_reference_load_fire_bodies", MsPerStep(*sim, 2, steps, &ph), "ms", "<=6");
+        std::printf("# fire+bodies phases:");
+        for (int p = 0; p < PhaseTimes::kCount; ++p) std::printf(" %s=%.2f", PhaseTimes::Name(p), ph.ms[p]);
+        std::printf("\n");
+    }
+    // 4. The vorton solver alone (no tracers) at 16k and 64k vortons.
+    for (int n : {16000, 64000}) {
+        auto sim = Ring(n, 0, 2, false);
+        char name[64];
+        std::snprintf(name, sizeof name, "ms_step_solver_%dk", n / 1000);
+        Row(name, MsPerStep(*sim, 1, quick ? 3 : 10), "ms", n == 16000 ? "<=7.4" : "<=64");
+    }
+    // 5. Scale loads.
+    {
+        auto sim = Ring(16000, 500000, 2, false);
+        Row("ms_step_scale_16k_500k", MsPerStep(*sim, 1, quick ? 3 : 10), "ms", "runs");
+    }
+    {
+        auto sim = Ring(64000, 1000000, 2, false);
+        Row("ms_step_scale_64k_1m", MsPerStep(*sim, 1, quick ? 2 : 5), "ms", "runs");
+        // 6. Memory per particle: capacities of the per-particle arrays the core keeps.
+        const auto& im = sim->GetImpl();
+        std::size_t vb = im.pos.bytes() + im.vort.bytes() + im.vel.bytes() + im.radius.capacity() * 4;
+        for (const auto& h : im.hist) vb += h.bytes();
+        vb += (im.temperature.capacity() + im.fuel.capacity() + im.flame.capacity() + im.vortonAge.capacity() +
+               im.vortonLifetime.capacity()) * 4;
+        std::size_t tb = im.tracerPos.bytes() + im.tracerVel.bytes() +
+                         (im.tracerAge.capacity() + im.tracerLifetime.capacity()) * 4;
+        Row("bytes_per_vorton", double(vb) / double(im.pos.size()), "B", "<=64");
+        Row("bytes_per_tracer", double(tb) / double(im.tracerPos.size()), "B", "<=32");
+    }
+    return 0;
+}
+
+}  // namespace vorton::bench
