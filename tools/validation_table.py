@@ -79,6 +79,37 @@ NOTES = [
 ]
 
 
+# Static notes on the physics choices behind the numbers (kept here so the generated file stays complete).
+CHOICES = """
+## Physics choices behind these numbers
+
+* **Stretching** (src/physics/stretching.cpp): transpose form (grad u)^T omega at the true rate. Direct-vortons
+  sums the analytic gradient of the same mollified plug kernel the velocity uses (pair terms odd under p <-> q,
+  so Sum alpha is conserved to round-off); grid methods and tree-vortons interpolate the central-difference
+  Jacobian of the node velocity (the analytic at-vorton sum would be O(N^2) and defeat the treecode).
+  Stability device `stretchLimit` (default 0.5, 0 = off): |Delta omega| <= stretchLimit |omega| per step; a
+  healthy ring at dt = 1/30 changes |omega| by at most 5.4 % per step, so the cap only acts on under-resolved
+  encounters.
+* **Time integration**: with forward Euler the ring's linear impulse drifts 4.4 % over two diameters at
+  dt = 1/30 (2.6 % at 1/60: first order in dt; 3e-8 without stretching). The midpoint integrator holds it to
+  0.03 %, so the 1 % case uses midpoint.
+* **PSE** (src/physics/pse.cpp): Gaussian kernel of width sigma = vorton spacing (V^(1/3) of the largest
+  vorton), cut at 3 sigma with the C^1 taper (1 - r^2/9 sigma^2)^2 and renormalised to the exact second moment,
+  so nu (kappa) is the true viscosity (diffusivity). A sharp cut made the lattice sum of the second moment
+  5 % low. Gather formulation over a radix-sorted cell partition (cells of edge 3 sigma), bit-identical for any
+  thread count; explicit sub-steps keep dt 2 nu / sigma^2 <= 0.5. The operator's O(sigma^2) error
+  (nu (0.74 sigma)^2 / 4 Lap^2) shows as the 1.2 % peak error of a blob of 5.4 spacings.
+* **Heat**: temperature is stored absolute in float (ulp 3e-5 K at 300 K); the heat PSE keeps each vorton's
+  rounding residual and adds it back the next step (compensated summation), so small exchanges in the cold
+  tails are not lost (without it a 60k-vorton blob lost 2e-5 of its heat in 60 steps).
+* **Buoyancy** (src/physics/baroclinic.cpp): rho' V / V_cell splatted to this step's grid (even/odd z-slab
+  phases), central differences, trilinear interpolation back, d omega = dt gain (grad rho x g) / rho0.
+* **Combustion** (src/physics/combustion.cpp): exponential decay factors with rates frozen over the step
+  (fuel e^(-k_c dt), flame Strang-split), so fractions stay in [0, 1] for any dt; heat G dY_f / c_p; no
+  dependence on gravity.
+"""
+
+
 def note(name):
     for prefix, text in NOTES:
         if name.startswith(prefix):
@@ -115,7 +146,7 @@ def table(rows, source):
     out.append("")
     out.append("The comment above each test in tests/validation/ gives the derivation of its expected value and")
     out.append("of its tolerance.")
-    out.append("")
+    out.append(CHOICES)
     return "\n".join(out)
 
 
