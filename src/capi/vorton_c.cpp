@@ -85,17 +85,27 @@ vorton_status FromStatus(const Status& s) {
     return Fail(VORTON_ERROR_INTERNAL, "unknown status: " + s.message);
 }
 
+// Records a message without letting an allocation failure escape (used inside catch handlers).
+vorton_status FailNoThrow(vorton_status code, const char* function, const char* what) noexcept {
+    try {
+        tLastError = std::string(function) + ": " + what;
+    } catch (...) {
+        tLastError.clear();  // Out of memory even for the message: the status still tells.
+    }
+    return code;
+}
+
 // Runs f() and turns any escaping exception into a status: the C boundary never unwinds.
 template <class F>
 vorton_status Guard(const char* function, F&& f) noexcept {
     try {
         return f();
     } catch (const std::bad_alloc&) {
-        return Fail(VORTON_ERROR_OUT_OF_MEMORY, std::string(function) + ": out of memory");
+        return FailNoThrow(VORTON_ERROR_OUT_OF_MEMORY, function, "out of memory");
     } catch (const std::exception& e) {
-        return Fail(VORTON_ERROR_INTERNAL, std::string(function) + ": internal error: " + e.what());
+        return FailNoThrow(VORTON_ERROR_INTERNAL, function, e.what());
     } catch (...) {
-        return Fail(VORTON_ERROR_INTERNAL, std::string(function) + ": internal error (unknown exception)");
+        return FailNoThrow(VORTON_ERROR_INTERNAL, function, "internal error (unknown exception)");
     }
 }
 
