@@ -166,6 +166,7 @@ vorton_status ToCpp(const vorton_settings& c, vorton::Settings* s) {
         BoolField("settings.stretching", c.stretching, &s->stretching, &e) &&
         BoolField("settings.heat", c.heat, &s->heat, &e) && BoolField("settings.buoyancy", c.buoyancy, &s->buoyancy, &e) &&
         BoolField("settings.combustion", c.combustion, &s->combustion, &e) &&
+        BoolField("settings.adaptive_substeps", c.adaptive_substeps, &s->adaptiveSubsteps, &e) &&
         BoolField("settings.track_jerk", c.track_jerk, &s->trackJerk, &e);
     if (!ok) return Fail(VORTON_ERROR_INVALID_ARGUMENT, e);
     s->mollify = c.mollify;
@@ -188,6 +189,9 @@ vorton_status ToCpp(const vorton_settings& c, vorton::Settings* s) {
     k.smokeRate = c.smoke_rate;
     k.heatOfCombustion = c.heat_of_combustion;
     k.specificHeat = c.specific_heat;
+    s->substepCfl = c.substep_cfl;
+    s->substepGradient = c.substep_gradient;
+    s->maxSubsteps = c.max_substeps;
     s->threads = c.threads;
     s->maxVortons = c.max_vortons;
     s->maxTracers = c.max_tracers;
@@ -226,6 +230,10 @@ void ToC(const vorton::Settings& s, vorton_settings* c) {
     c->smoke_rate = k.smokeRate;
     c->heat_of_combustion = k.heatOfCombustion;
     c->specific_heat = k.specificHeat;
+    c->adaptive_substeps = s.adaptiveSubsteps ? 1 : 0;
+    c->substep_cfl = s.substepCfl;
+    c->substep_gradient = s.substepGradient;
+    c->max_substeps = s.maxSubsteps;
     c->threads = s.threads;
     c->max_vortons = s.maxVortons;
     c->max_tracers = s.maxTracers;
