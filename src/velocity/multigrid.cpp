@@ -93,6 +93,7 @@ void Multigrid::Configure(const int nodes[3], const double cell[3]) {
     int width = 1;
     for (int a = 0; a < 3; ++a) width = std::max(width, c.hi[a] - c.lo[a] + 1);
     mCoarseSweeps = std::clamp(2 * width * width, 2, 1000);
+    if (mZeros.size() < std::size_t(top.n[0]) + 8) mZeros.assign(std::size_t(top.n[0]) + 8, 0.0);
     const std::size_t chunks = top.rows ? (top.rows + top.rowChunk - 1) / top.rowChunk : 0;
     if (mPartial.size() < chunks * 2 * kComponents) mPartial.resize(chunks * 2 * kComponents);
 }
@@ -101,13 +102,18 @@ namespace {
 
 // Row kernels: contiguous loops that the compiler vectorises; every element follows the same operation
 // order at any vector width, so the bits are identical on every ISA (-ffp-contract=off).
-// out[i] = (wx (W + E) + wy (S + N) + wz (B + T) - f) / diag: the Gauss-Seidel value of a node whose
-// neighbours are all of the other colour (computed for the whole row, stored for one colour).
+// Gauss-Seidel update of every other node of a row: u[2m] = (wx (W + E) + wy (S + N) + wz (B + T) - f) / diag.
+// All neighbours are of the other colour, so the written elements are never read through the other
+// pointers (w = u - 1, e = u + 1 read only odd offsets; s, n, b, t are other rows): restrict is valid and
+// the strided loop vectorises.
 __attribute__((target_clones("avx512f", "avx2", "default"))) void RowRelax(
     const double* __restrict w, const double* __restrict e, const double* __restrict s, const double* __restrict n,
-    const double* __restrict b, const double* __restrict t, const double* __restrict f, double* __restrict out,
-    int len, double wx, double wy, double wz, double inv) {
-    for (int i = 0; i < len; ++i) out[i] = (wx * (w[i] + e[i]) + wy * (s[i] + n[i]) + wz * (b[i] + t[i]) - f[i]) * inv;
+    const double* __restrict b, const double* __restrict t, const double* __restrict f, double* __restrict u,
+    int count, double wx, double wy, double wz, double inv) {
+    for (int m = 0; m < count; ++m) {
+        const int i = 2 * m;
+        u[i] = (wx * (w[i] + e[i]) + wy * (s[i] + n[i]) + wz * (b[i] + t[i]) - f[i]) * inv;
+    }
 }
 
 // r = f - L u on a row.
@@ -135,6 +141,18 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void RowAxpy(double
     for (int i = 0; i < len; ++i) out[i] += w * in[i];
 }
 
+// u[2m] += 0.5 (c[m] + c[m + 1]) (odd fine nodes of a row, u pointing at the first one).
+__attribute__((target_clones("avx512f", "avx2", "default"))) void RowMidpoints(const double* __restrict c,
+                                                                                double* __restrict u, int count) {
+    for (int m = 0; m < count; ++m) u[2 * m] += 0.5 * (c[m] + c[m + 1]);
+}
+
+// u[2m] += c[m] (even fine nodes, u pointing at the first one).
+__attribute__((target_clones("avx512f", "avx2", "default"))) void RowAxpyStrided(const double* __restrict c,
+                                                                                  double* __restrict u, int count) {
+    for (int m = 0; m < count; ++m) u[2 * m] += c[m];
+}
+
 }  // namespace
 
 void Multigrid::Smooth(Level& L, int sweeps) {
@@ -144,16 +162,19 @@ void Multigrid::Smooth(Level& L, int sweeps) {
     for (int sweep = 0; sweep < sweeps; ++sweep)
         for (int colour = 0; colour < 2; ++colour)
             ParallelChunks(L.rows, L.rowChunk, [&](std::size_t rb, std::size_t re) {
-                double* tmp = &L.scratch[(rb / L.rowChunk) * L.scratchRow];
                 for (std::size_t row = rb; row < re; ++row) {
                     const int j = L.lo[1] + int(row % std::size_t(ny)), k = L.lo[2] + int(row / std::size_t(ny));
                     const int first = (L.lo[0] + j + k + colour) & 1;  // Offset of the first node of this colour.
-                    const std::size_t x0 = std::size_t(L.lo[0]) + std::size_t(j) * L.stride[1] + std::size_t(k) * L.stride[2];
+                    const int count = (len - first + 1) / 2;
+                    if (count <= 0) continue;
+                    const std::size_t x0 = std::size_t(L.lo[0] + first) + std::size_t(j) * L.stride[1] +
+                                           std::size_t(k) * L.stride[2];
                     for (int c = 0; c < kComponents; ++c) {
                         double* u = L.u[c].data() + x0;
-                        RowRelax(u - ox, u + ox, u - oy, u + oy, u - oz, u + oz, L.f[c].data() + x0, tmp, len, L.w[0],
-                                 L.w[1], L.w[2], L.invDiag);
-                        for (int i = first; i < len; i += 2) u[i] = tmp[i];
+                        // A collapsed axis reads a row of zeros (weight 0), never the written row itself.
+                        const double* z = mZeros.data();
+                        RowRelax(ox ? u - 1 : z, ox ? u + 1 : z, oy ? u - oy : z, oy ? u + oy : z, oz ? u - oz : z,
+                                 oz ? u + oz : z, L.f[c].data() + x0, u, count, L.w[0], L.w[1], L.w[2], L.invDiag);
                     }
                 }
             });
@@ -203,7 +224,7 @@ void Multigrid::Residual(Level& L, double* r2, double* f2) {
         }
 }
 
-void Multigrid::Restrict(const Level& fine, Level& coarse) {
+void Multigrid::Restrict(const Level& fine, Level& coarse, bool rhs) {
     // Full weighting, separably: the (1/4, 1/2, 1/4)^2 combination of fine rows (identity along an axis that
     // is not halved) into one fine-length row, then (1/4, 1/2, 1/4) along x.
     const int ny = coarse.hi[1] - coarse.lo[1] + 1;
@@ -223,7 +244,7 @@ void Multigrid::Restrict(const Level& fine, Level& coarse) {
                     for (int dj = -sj; dj <= sj; ++dj) {
                         const double w = (sk ? kW[dk + 1] : 1.0) * (sj ? kW[dj + 1] : 1.0);
                         const std::size_t fbase = std::size_t(fj + dj) * fine.stride[1] + std::size_t(fk + dk) * fine.stride[2];
-                        RowAxpy(w, fine.r[c].data() + fbase, tmp, flen);
+                        RowAxpy(w, (rhs ? fine.f[c] : fine.r[c]).data() + fbase, tmp, flen);
                     }
                 double* cf = coarse.f[c].data() + cbase;
                 double* cu = coarse.u[c].data() + cbase;
@@ -275,14 +296,64 @@ void Multigrid::ProlongAdd(const Level& coarse, Level& fine) {
                                 tmp, clen);
                 double* u = fine.u[c].data() + base;
                 if (!cx) {
-                    for (int i = fine.lo[0]; i <= fine.hi[0]; ++i) u[i] += tmp[i];
+                    RowAxpy(1.0, tmp + fine.lo[0], u + fine.lo[0], fine.hi[0] - fine.lo[0] + 1);
                 } else {
-                    for (int i = fine.lo[0]; i <= fine.hi[0]; ++i)
-                        u[i] += (i & 1) ? 0.5 * (tmp[(i - 1) / 2] + tmp[(i + 1) / 2]) : tmp[i / 2];
+                    // Interior fine nodes 1 .. n-2: odd i = 2m+1 between coarse m and m+1, even i = 2m on m.
+                    RowMidpoints(tmp, u + 1, (fine.hi[0] + 1) / 2);
+                    RowAxpyStrided(tmp + 1, u + 2, (fine.hi[0] - 2) / 2 + 1);
                 }
             }
         }
     });
+}
+
+void Multigrid::FullMultigrid() {
+    // Full multigrid start (Brandt; Briggs et al. ch. 3): the right-hand side restricted to every level
+    // and the Dirichlet values injected, the coarsest problem solved, then on each finer level the coarse
+    // solution interpolated and improved by one V-cycle. Costs about one V-cycle and starts the iteration
+    // near the discretisation error instead of at zero.
+    const std::size_t levels = mLevels.size();
+    for (std::size_t l = 1; l < levels; ++l) {
+        const Level& F = mLevels[l - 1];
+        Level& C = mLevels[l];
+        Restrict(F, C, true);
+        // Boundary values by injection (coarse node I sits on fine node 2I along a halved axis).
+        for (int k = 0; k < C.n[2]; ++k)
+            for (int j = 0; j < C.n[1]; ++j)
+                for (int i = 0; i < C.n[0]; ++i) {
+                    const int idx[3] = {i, j, k};
+                    bool face = false;
+                    for (int a = 0; a < 3; ++a) face = face || (C.n[a] > 1 && (idx[a] == 0 || idx[a] == C.n[a] - 1));
+                    if (!face) continue;
+                    const std::size_t cx = std::size_t(i) + std::size_t(j) * C.stride[1] + std::size_t(k) * C.stride[2];
+                    const std::size_t fx = std::size_t(C.coarsened[0] ? 2 * i : i) +
+                                           std::size_t(C.coarsened[1] ? 2 * j : j) * F.stride[1] +
+                                           std::size_t(C.coarsened[2] ? 2 * k : k) * F.stride[2];
+                    for (int c = 0; c < kComponents; ++c) C.u[c][cx] = F.u[c][fx];
+                }
+    }
+    Smooth(mLevels[levels - 1], mCoarseSweeps);
+    for (std::size_t l = levels - 1; l-- > 0;) {
+        Level& F = mLevels[l];
+        // Interior of F was zeroed by the restriction above (level 0: the caller's initial guess is
+        // replaced), so ProlongAdd yields the interpolated coarse solution.
+        if (l == 0)
+            for (int c = 0; c < kComponents; ++c) {
+                double* u = F.u[c].data();
+                ParallelChunks(F.rows, F.rowChunk, [&](std::size_t rb, std::size_t re) {
+                    const int ny = F.hi[1] - F.lo[1] + 1;
+                    for (std::size_t row = rb; row < re; ++row) {
+                        const int j = F.lo[1] + int(row % std::size_t(ny)), k = F.lo[2] + int(row / std::size_t(ny));
+                        const std::size_t base = std::size_t(j) * F.stride[1] + std::size_t(k) * F.stride[2];
+                        std::fill(u + base + F.lo[0], u + base + F.hi[0] + 1, 0.0);
+                    }
+                });
+            }
+        ProlongAdd(mLevels[l + 1], F);
+        // The coarser levels now serve as error levels of the V-cycle: their boundaries must read zero.
+        for (int c = 0; c < kComponents; ++c) std::fill(mLevels[l + 1].u[c].begin(), mLevels[l + 1].u[c].end(), 0.0);
+        VCycle(l);
+    }
 }
 
 void Multigrid::VCycle(std::size_t l) {
@@ -293,7 +364,7 @@ void Multigrid::VCycle(std::size_t l) {
     }
     Smooth(L, preSweeps);
     Residual(L, nullptr, nullptr);
-    Restrict(L, mLevels[l + 1]);
+    Restrict(L, mLevels[l + 1], false);
     VCycle(l + 1);
     ProlongAdd(mLevels[l + 1], L);
     Smooth(L, postSweeps);
@@ -325,6 +396,10 @@ MultigridResult Multigrid::Solve(double tolerance, int maxCycles) {
     // The residual after each pre-smoothing serves both the restriction and the convergence test (one pass
     // fewer per cycle than testing after the post-smoothing): the solve ends after a pre-smoothing that meets
     // the tolerance, or after maxCycles complete V-cycles (and that last pre-smoothing).
+    if (fullMultigrid && mLevels.size() > 1 && rel >= tolerance && maxCycles > 0) {
+        FullMultigrid();
+        ++res.cycles;
+    }
     while (rel >= tolerance) {
         if (mLevels.size() == 1) {
             if (res.cycles == maxCycles) break;
@@ -340,7 +415,7 @@ MultigridResult Multigrid::Solve(double tolerance, int maxCycles) {
         rel = relative();
         mHistory.push_back(rel);
         if (rel < tolerance || res.cycles == maxCycles) break;
-        Restrict(top, mLevels[1]);
+        Restrict(top, mLevels[1], false);
         VCycle(1);
         ProlongAdd(mLevels[1], top);
         Smooth(top, postSweeps);

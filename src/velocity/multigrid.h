@@ -51,6 +51,7 @@ public:
 
     int preSweeps = 2;   ///< Red-black sweeps before the coarse-grid correction.
     int postSweeps = 2;  ///< Red-black sweeps after it.
+    bool fullMultigrid = true;  ///< Start with one full-multigrid pass (counted as one cycle).
 
 private:
     struct Level {
@@ -71,12 +72,16 @@ private:
     void Smooth(Level& L, int sweeps);
     /// r = f - L u at interior nodes; optional squared L2 norms of r and f per component.
     void Residual(Level& L, double* r2, double* f2);
-    void Restrict(const Level& fine, Level& coarse);
+    /// Full weighting of the fine residual (or of the fine right-hand side when `rhs`) into coarse.f; zeroes
+    /// the coarse interior of u.
+    void Restrict(const Level& fine, Level& coarse, bool rhs);
+    void FullMultigrid();
     void ProlongAdd(const Level& coarse, Level& fine);
     void VCycle(std::size_t l);
 
     std::vector<Level> mLevels;
     std::vector<double> mPartial;  ///< Per-chunk norm partials (deterministic reduction).
+    std::vector<double> mZeros;    ///< A row of zeros: the neighbours along a collapsed axis.
     std::vector<double> mHistory;
     bool mActive = false;          ///< False when there are no interior nodes or no active axis.
     int mCoarseSweeps = 1;

@@ -23,18 +23,75 @@ namespace vorton::detail {
 namespace {
 
 constexpr double kFourThirdsPi = 4.18879020478639098461;
-// Opening angle of the boundary treecode: quadrupole error ~ theta^3 per block, measured ~1e-5 relative
-// on the boundary values of the ring (tests/unit/test_poisson.cpp), far below the multigrid tolerance.
-constexpr double kBoundaryTheta = 0.4;
+// Opening angle of the boundary treecode: quadrupole error ~ theta^3 per block; on the ring's boundary
+// values measured 6e-4 to 1e-3 relative rms (tests/unit/test_poisson.cpp). The ring's velocity at the
+// vortons and its jerk are unchanged to 3 digits against theta = 0 (the grid's own error is ~3 %); the
+// velocity at face nodes far from all vorticity is the most sensitive (blob test: 0.3 % error with exact
+// boundary values, 2.6 % at theta = 0.4, 3.9 % at 0.5). theta = 0.5 costs 60 % of theta = 0.4 and 30 % of 0.3.
+constexpr double kBoundaryTheta = 0.5;
+// Boundary tile edge in nodes (tile = kTileSide^2 <= FreeSpacePotential::kTile targets). Measured at 64k
+// vortons: 4 x 4 tiles cost 20 % fewer instructions than 8 x 8 (the longer lists of big tiles outweigh
+// the sharing).
+constexpr int kTileSide = 4;
 
-// d A / d x along one axis at node index i of n (spacing h, stride s): central inside, second-order
-// one-sided at the faces, first order when the axis has only two nodes.
-inline double Derivative(const double* A, std::size_t x, int i, int n, std::size_t s, double h) {
-    if (n < 2) return 0.0;
-    if (n == 2) return (i == 0 ? A[x + s] - A[x] : A[x] - A[x - s]) / h;
-    if (i == 0) return (-3.0 * A[x] + 4.0 * A[x + s] - A[x + 2 * s]) / (2.0 * h);
-    if (i == n - 1) return (3.0 * A[x] - 4.0 * A[x - s] + A[x - 2 * s]) / (2.0 * h);
-    return (A[x + s] - A[x - s]) / (2.0 * h);
+// d A / d x_a at node index i of n (spacing h) as (w0 A[i + o0] + w1 A[i + o1] + w2 A[i + o2]) * scale:
+// central inside, second-order one-sided at the faces, first order when the axis has only two nodes.
+struct Difference {
+    int o[3];
+    double w[3];
+    double scale;
+};
+Difference DifferenceAt(int i, int n, double h) {
+    if (n == 2) return i == 0 ? Difference{{0, 1, 1}, {-1, 1, 0}, 1.0 / h} : Difference{{-1, 0, 0}, {-1, 1, 0}, 1.0 / h};
+    if (i == 0) return {{0, 1, 2}, {-3, 4, -1}, 0.5 / h};
+    if (i == n - 1) return {{0, -1, -2}, {3, -4, 1}, 0.5 / h};
+    return {{-1, 1, 1}, {-1, 1, 0}, 0.5 / h};
+}
+
+// out[i] = (wa a[i] + wb b[i] + wc c[i]) * scale on a row (vectorised, same order at every width).
+__attribute__((target_clones("avx512f", "avx2", "default"))) void RowDifference(
+    const double* __restrict a, const double* __restrict b, const double* __restrict c, double wa, double wb,
+    double wc, double scale, double* __restrict out, int len) {
+    for (int i = 0; i < len; ++i) out[i] = (wa * a[i] + wb * b[i] + wc * c[i]) * scale;
+}
+
+// u = curl A on the row (j, k): the six derivatives as rows (scratch: 6 rows of nx), then the differences.
+void CurlRow(const UniformGrid& g, const double* const A[3], int j, int k, double* scratch, Vec3Array* velocity) {
+    const int nx = g.nodes[0];
+    const std::size_t base = g.Index(0, j, k);
+    const std::size_t stride[3] = {1, std::size_t(nx), std::size_t(nx) * std::size_t(g.nodes[1])};
+    const int idx[3] = {0, j, k};
+    // d[c][a] = d A_c / d x_a for the five (c, a) pairs the curl needs, c != a.
+    double* d[3][3] = {};
+    int slot = 0;
+    for (int c = 0; c < 3; ++c)
+        for (int a = 0; a < 3; ++a) {
+            if (a == c) continue;
+            double* out = d[c][a] = scratch + std::size_t(slot++) * std::size_t(nx);
+            const double* row = A[c] + base;
+            if (g.Collapsed(a) || g.nodes[a] < 2) {
+                std::fill(out, out + nx, 0.0);
+            } else if (a == 0) {
+                for (int i : {0, nx - 1}) {
+                    const Difference D = DifferenceAt(i, nx, g.cell[0]);
+                    out[i] = (D.w[0] * row[i + D.o[0]] + D.w[1] * row[i + D.o[1]] + D.w[2] * row[i + D.o[2]]) * D.scale;
+                }
+                if (nx > 2) RowDifference(row, row + 2, row + 2, -1.0, 1.0, 0.0, 0.5 / g.cell[0], out + 1, nx - 2);
+            } else {
+                const Difference D = DifferenceAt(idx[a], g.nodes[a], g.cell[a]);
+                const std::ptrdiff_t s = std::ptrdiff_t(stride[a]);
+                RowDifference(row + D.o[0] * s, row + D.o[1] * s, row + D.o[2] * s, D.w[0], D.w[1], D.w[2], D.scale, out,
+                              nx);
+            }
+        }
+    float* ux = velocity->x.data() + base;
+    float* uy = velocity->y.data() + base;
+    float* uz = velocity->z.data() + base;
+    for (int i = 0; i < nx; ++i) {
+        ux[i] = float(d[2][1][i] - d[1][2][i]);
+        uy[i] = float(d[0][2][i] - d[2][0][i]);
+        uz[i] = float(d[1][0][i] - d[0][1][i]);
+    }
 }
 
 // Auto-mollification on the grid. A mollified vorton is a uniform ball of radius rho (the core of
@@ -110,6 +167,7 @@ public:
     int boundaryNodes[3] = {0, 0, 0};        ///< Node counts boundaryIndex was built for.
     std::vector<double> taps;               ///< Mollification filter taps (one axis).
     Vec3Array filtered;                     ///< Ping-pong buffer of the filter passes.
+    std::vector<double> curlScratch;        ///< Derivative rows of the curl, per parallel chunk.
 };
 
 void PoissonSolverDeleter::operator()(PoissonSolver* p) const { delete p; }
@@ -191,8 +249,8 @@ PoissonReport PoissonVelocity(PoissonSolver& solver, const Vec3Array& pos, const
     if (bc == PoissonBoundary::FreeSpace && active > 0) {
         if (solver.boundaryNodes[0] != g.nodes[0] || solver.boundaryNodes[1] != g.nodes[1] ||
             solver.boundaryNodes[2] != g.nodes[2]) {
-            // Boundary nodes face by face in tiles of 4 x 4 (16 x 1 on a line), each node once: the
-            // free-space sum treats a tile as one SIMD block with one interaction list.
+            // Boundary nodes face by face in tiles of T x T (T^2 x 1 on a line), each node once: the
+            // free-space sum gives each tile one interaction list.
             solver.boundaryIndex.clear();
             solver.tileStart.assign(1, 0);
             std::vector<std::uint8_t> taken(count, 0);
@@ -200,7 +258,8 @@ PoissonReport PoissonVelocity(PoissonSolver& solver, const Vec3Array& pos, const
                 if (g.Collapsed(a)) continue;
                 const int ua = (a + 1) % 3, va = (a + 2) % 3;
                 const int nu = g.nodes[ua], nv = g.nodes[va];
-                const int su = nu == 1 ? 1 : nv == 1 ? 16 : 4, sv = nv == 1 ? 1 : nu == 1 ? 16 : 4;
+                const int su = nu == 1 ? 1 : nv == 1 ? kTileSide * kTileSide : kTileSide;
+                const int sv = nv == 1 ? 1 : nu == 1 ? kTileSide * kTileSide : kTileSide;
                 for (int side : {0, g.nodes[a] - 1})
                     for (int tv = 0; tv < nv; tv += sv)
                         for (int tu = 0; tu < nu; tu += su) {
@@ -249,24 +308,15 @@ PoissonReport PoissonVelocity(PoissonSolver& solver, const Vec3Array& pos, const
     // 4. u = curl A at every node.
     velocity->resize(count);
     const double* A[3] = {mg.Solution(0), mg.Solution(1), mg.Solution(2)};
-    const std::size_t stride[3] = {1, std::size_t(g.nodes[0]), std::size_t(g.nodes[0]) * std::size_t(g.nodes[1])};
     const std::size_t rows = std::size_t(g.nodes[1]) * std::size_t(g.nodes[2]);
-    ParallelChunks(rows, std::max<std::size_t>(1, 4096 / std::size_t(g.nodes[0])), [&](std::size_t rb, std::size_t re) {
-        for (std::size_t row = rb; row < re; ++row) {
-            const int j = int(row % std::size_t(g.nodes[1])), k = int(row / std::size_t(g.nodes[1]));
-            for (int i = 0; i < g.nodes[0]; ++i) {
-                const std::size_t x = g.Index(i, j, k);
-                const int idx[3] = {i, j, k};
-                // d[c][a] = d A_c / d x_a.
-                double d[3][3];
-                for (int a = 0; a < 3; ++a)
-                    for (int c = 0; c < 3; ++c)
-                        d[c][a] = g.Collapsed(a) ? 0.0 : Derivative(A[c], x, idx[a], g.nodes[a], stride[a], cell[a]);
-                velocity->x[x] = float(d[2][1] - d[1][2]);
-                velocity->y[x] = float(d[0][2] - d[2][0]);
-                velocity->z[x] = float(d[1][0] - d[0][1]);
-            }
-        }
+    const std::size_t chunkRows = std::max<std::size_t>(1, 4096 / std::size_t(g.nodes[0]));
+    const std::size_t scratchPerChunk = 6 * std::size_t(g.nodes[0]);
+    const std::size_t chunks = (rows + chunkRows - 1) / chunkRows;
+    if (solver.curlScratch.size() < chunks * scratchPerChunk) solver.curlScratch.resize(chunks * scratchPerChunk);
+    ParallelChunks(rows, chunkRows, [&](std::size_t rb, std::size_t re) {
+        double* scratch = &solver.curlScratch[(rb / chunkRows) * scratchPerChunk];
+        for (std::size_t row = rb; row < re; ++row)
+            CurlRow(g, A, int(row % std::size_t(g.nodes[1])), int(row / std::size_t(g.nodes[1])), scratch, velocity);
     });
     return report;
 }

@@ -35,7 +35,7 @@ PoissonReport PoissonVelocity(PoissonSolver& solver, const Vec3Array& pos, const
                               PoissonBoundary bc, float tolerance, int maxCycles, UniformGrid* velocityGrid,
                               Vec3Array* velocity);
 /// The same with an explicit opening angle for the free-space boundary sum (0 = exact direct sum; the
-/// overload above uses 0.4). For tests and benchmarks.
+/// overload above uses 0.5). For tests and benchmarks.
 PoissonReport PoissonVelocity(PoissonSolver& solver, const Vec3Array& pos, const Vec3Array& vort,
                               const std::vector<float>& radius, const SourceSet& src, const UniformGrid& grid,
                               PoissonBoundary bc, float tolerance, int maxCycles, double boundaryTheta,

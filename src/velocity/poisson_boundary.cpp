@@ -104,7 +104,7 @@ void FreeSpacePotential::Build(const SourceSet& src, const UniformGrid& grid) {
                           k = int(id / (std::size_t(L.n[0]) * L.n[1]));
                 double ctr[3];
                 centre(0, i, j, k, ctr);
-                B = Block{{ctr[0], ctr[1], ctr[2]}, {}, {}, {}, 0.0, 0.0, mStart[id + 1] - mStart[id]};
+                B = Block{{ctr[0], ctr[1], ctr[2]}, 0.0, 0.0, mStart[id + 1] - mStart[id], {}, {}, {}};
                 for (std::uint32_t o = mStart[id]; o < mStart[id + 1]; ++o) {
                     const double y[3] = {mX[o] - B.c[0], mY[o] - B.c[1], mZ[o] - B.c[2]};
                     const double a[3] = {mAx[o], mAy[o], mAz[o]};
@@ -131,7 +131,7 @@ void FreeSpacePotential::Build(const SourceSet& src, const UniformGrid& grid) {
                           k = int(id / (std::size_t(P.n[0]) * P.n[1]));
                 double c[3];
                 centre(l, i, j, k, c);
-                B = Block{{c[0], c[1], c[2]}, {}, {}, {}, 0.0, 0.0, 0};
+                B = Block{{c[0], c[1], c[2]}, 0.0, 0.0, 0, {}, {}, {}};
                 for (int dk = 0; dk < 2; ++dk)
                     for (int dj = 0; dj < 2; ++dj)
                         for (int di = 0; di < 2; ++di) {
@@ -155,6 +155,28 @@ void FreeSpacePotential::Build(const SourceSet& src, const UniformGrid& grid) {
             }
         });
     }
+    // Far-field records in float: centre, then per component c (offset 3 + 11 c): monopole m, dipole d (3),
+    // scaled quadrupole 1.5 q_ii / 3 q_ij (6) and -tr(q)/2, so that
+    //   A_c += m / R + (d.R - tr/2) / R^3 + (1.5 q_ii R_i^2 + 3 q_ij R_i R_j) / R^5.
+    for (Level& L : mLevels) {
+        L.records.resize(L.blocks.size() * std::size_t(kRecord));
+        ParallelChunks(L.blocks.size(), 256, [&](std::size_t b, std::size_t e) {
+            for (std::size_t id = b; id < e; ++id) {
+                const Block& B = L.blocks[id];
+                float* r = &L.records[id * std::size_t(kRecord)];
+                for (int a = 0; a < 3; ++a) r[a] = float(B.c[a]);
+                for (int c = 0; c < 3; ++c) {
+                    float* o = r + 3 + 11 * c;
+                    o[0] = float(B.m[c]);
+                    for (int a = 0; a < 3; ++a) o[1 + a] = float(B.d[c][a]);
+                    for (int q = 0; q < 3; ++q) o[4 + q] = float(1.5 * B.q[c][q]);
+                    for (int q = 3; q < 6; ++q) o[4 + q] = float(3.0 * B.q[c][q]);
+                    o[10] = float(-0.5 * (B.q[c][0] + B.q[c][1] + B.q[c][2]));
+                }
+                for (int q = 36; q < kRecord; ++q) r[q] = 0.0f;
+            }
+        });
+    }
 }
 
 void FreeSpacePotential::DirectScalar(std::size_t b, std::size_t e, const double x[3], double acc[3]) const {
@@ -174,12 +196,8 @@ void FreeSpacePotential::DirectScalar(std::size_t b, std::size_t e, const double
 
 namespace {
 
-constexpr int kLanes = FreeSpacePotential::kTile;
+constexpr int kLanes = 16;  // Targets per SIMD block (a tile holds up to kTile = 4 blocks).
 constexpr int kBatch = 64;  // Accepted blocks gathered before one vectorised pass.
-// Float record of an accepted block: centre (3), then per component c: monopole m, dipole d (3),
-// scaled quadrupole 1.5 q_ii / 3 q_ij (6) and -tr(q)/2, so that
-//   A_c += m / R + (d.R - tr/2) / R^3 + (1.5 q_ii R_i^2 + 3 q_ij R_i R_j) / R^5.
-constexpr int kFields = 3 + 3 * 11;
 
 // Near field: 16 targets against sorted sources [b, e), the core-consistent Green's function.
 __attribute__((target_clones("avx512f", "avx2", "default"))) void Near16(
@@ -215,9 +233,9 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void Near16(
     }
 }
 
-// Far field: 16 targets against `count` accepted blocks (records in f[field][j]).
+// Far field: 16 targets against `count` accepted blocks (float records, layout in Build).
 __attribute__((target_clones("avx512f", "avx2", "default"))) void Far16(
-    const float (*__restrict f)[kBatch], int count, const float* __restrict px, const float* __restrict py,
+    const float* const* __restrict list, int count, const float* __restrict px, const float* __restrict py,
     const float* __restrict pz, float* __restrict ox, float* __restrict oy, float* __restrict oz) {
     float acc[3][kLanes];
     for (int k = 0; k < kLanes; ++k) {
@@ -226,18 +244,18 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void Far16(
         acc[2][k] = oz[k];
     }
     for (int j = 0; j < count; ++j) {
+        const float* __restrict f = list[j];
         for (int k = 0; k < kLanes; ++k) {
-            const float rx = px[k] - f[0][j], ry = py[k] - f[1][j], rz = pz[k] - f[2][j];
+            const float rx = px[k] - f[0], ry = py[k] - f[1], rz = pz[k] - f[2];
             const float r2 = rx * rx + ry * ry + rz * rz;
             const float inv = 1.0f / std::sqrt(r2);
             const float inv2 = inv * inv, inv3 = inv * inv2, inv5 = inv3 * inv2;
             const float xx = rx * rx, yy = ry * ry, zz = rz * rz, xy = rx * ry, xz = rx * rz, yz = ry * rz;
             for (int c = 0; c < 3; ++c) {
-                const int o = 3 + 11 * c;
-                const float dip = f[o + 1][j] * rx + f[o + 2][j] * ry + f[o + 3][j] * rz + f[o + 10][j];
-                const float quad = f[o + 4][j] * xx + f[o + 5][j] * yy + f[o + 6][j] * zz + f[o + 7][j] * xy +
-                                   f[o + 8][j] * xz + f[o + 9][j] * yz;
-                acc[c][k] += f[o][j] * inv + dip * inv3 + quad * inv5;
+                const float* o = f + 3 + 11 * c;
+                const float dip = o[1] * rx + o[2] * ry + o[3] * rz + o[10];
+                const float quad = o[4] * xx + o[5] * yy + o[6] * zz + o[7] * xy + o[8] * xz + o[9] * yz;
+                acc[c][k] += o[0] * inv + dip * inv3 + quad * inv5;
             }
         }
     }
@@ -254,10 +272,11 @@ void FreeSpacePotential::Tile(const float* tx, const float* ty, const float* tz,
                               double theta, double* ax, double* ay, double* az) const {
     const std::uint32_t m = e - b;
     if (m == 0) return;
-    // Lanes beyond the tile repeat its last target (results discarded).
-    alignas(64) float px[kLanes], py[kLanes], pz[kLanes], ox[kLanes] = {}, oy[kLanes] = {}, oz[kLanes] = {};
+    // Targets in groups of 16 lanes; lanes beyond the tile repeat its last target (results discarded).
+    const int groups = int((m + kLanes - 1) / kLanes);
+    alignas(64) float px[kTile], py[kTile], pz[kTile], ox[kTile] = {}, oy[kTile] = {}, oz[kTile] = {};
     double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-    for (std::uint32_t k = 0; k < std::uint32_t(kLanes); ++k) {
+    for (std::uint32_t k = 0; k < std::uint32_t(groups * kLanes); ++k) {
         const std::uint32_t t = b + std::min(k, m - 1);
         px[k] = tx[t];
         py[k] = ty[t];
@@ -279,8 +298,28 @@ void FreeSpacePotential::Tile(const float* tx, const float* ty, const float* tz,
         }
         return;
     }
-    alignas(64) float rec[kFields][kBatch];
-    int batch = 0;
+    // The interaction list is gathered in batches (accepted blocks; leaf source ranges) and each batch is
+    // applied to every lane group, so each target sums in list order, which depends only on the tile.
+    const float* list[kBatch];
+    std::uint32_t near[kBatch][2];
+    int batch = 0, nearCount = 0;
+    auto flushFar = [&] {
+        for (int q = 0; q < groups; ++q) {
+            const int o = q * kLanes;
+            Far16(list, batch, px + o, py + o, pz + o, ox + o, oy + o, oz + o);
+        }
+        batch = 0;
+    };
+    auto flushNear = [&] {
+        for (int q = 0; q < groups; ++q) {
+            const int o = q * kLanes;
+            for (int r = 0; r < nearCount; ++r)
+                Near16(mX.data(), mY.data(), mZ.data(), mAx.data(), mAy.data(), mAz.data(), mRho2.data(),
+                       mInvRho2.data(), mHalfInvRho.data(), near[r][0], near[r][1], px + o, py + o, pz + o, ox + o,
+                       oy + o, oz + o);
+        }
+        nearCount = 0;
+    };
     // Walk from the root with an explicit stack; children pushed in fixed order. A block is used whole when
     // its radius < theta * (distance from its centre to the tile's box) and the box clears its cores.
     struct Item {
@@ -301,24 +340,14 @@ void FreeSpacePotential::Tile(const float* tx, const float* ty, const float* tz,
         }
         const double d = std::sqrt(d2);
         if (theta > 0 && B.radius < theta * d && d > B.radius + B.rhoMax) {
-            for (int a = 0; a < 3; ++a) rec[a][batch] = float(B.c[a]);
-            for (int c = 0; c < 3; ++c) {
-                const int o = 3 + 11 * c;
-                rec[o][batch] = float(B.m[c]);
-                for (int a = 0; a < 3; ++a) rec[o + 1 + a][batch] = float(B.d[c][a]);
-                for (int q = 0; q < 3; ++q) rec[o + 4 + q][batch] = float(1.5 * B.q[c][q]);
-                for (int q = 3; q < 6; ++q) rec[o + 4 + q][batch] = float(3.0 * B.q[c][q]);
-                rec[o + 10][batch] = float(-0.5 * (B.q[c][0] + B.q[c][1] + B.q[c][2]));
-            }
-            if (++batch == kBatch) {
-                Far16(rec, batch, px, py, pz, ox, oy, oz);
-                batch = 0;
-            }
+            list[batch] = &L.records[std::size_t(it.id) * std::size_t(kRecord)];
+            if (++batch == kBatch) flushFar();
             continue;
         }
         if (it.level == 0) {
-            Near16(mX.data(), mY.data(), mZ.data(), mAx.data(), mAy.data(), mAz.data(), mRho2.data(), mInvRho2.data(),
-                   mHalfInvRho.data(), mStart[it.id], mStart[it.id + 1], px, py, pz, ox, oy, oz);
+            near[nearCount][0] = mStart[it.id];
+            near[nearCount][1] = mStart[it.id + 1];
+            if (++nearCount == kBatch) flushNear();
             continue;
         }
         const int i = int(it.id % std::uint32_t(L.n[0])), j = int((it.id / std::uint32_t(L.n[0])) % std::uint32_t(L.n[1])),
@@ -332,7 +361,8 @@ void FreeSpacePotential::Tile(const float* tx, const float* ty, const float* tz,
                     stack[top++] = {it.level - 1, std::uint32_t(ci + C.n[0] * (cj + C.n[1] * ck))};
                 }
     }
-    if (batch > 0) Far16(rec, batch, px, py, pz, ox, oy, oz);
+    if (batch > 0) flushFar();
+    if (nearCount > 0) flushNear();
     for (std::uint32_t k = 0; k < m; ++k) {
         ax[b + k] = ox[k];
         ay[b + k] = oy[k];
@@ -344,7 +374,7 @@ void FreeSpacePotential::Evaluate(const float* tx, const float* ty, const float*
                                   const std::vector<std::uint32_t>& tileStart, double theta, double* ax, double* ay,
                                   double* az) const {
     const std::size_t tiles = tileStart.empty() ? 0 : tileStart.size() - 1;
-    ParallelChunks(tiles, 4, [&](std::size_t b, std::size_t e) {
+    ParallelChunks(tiles, 2, [&](std::size_t b, std::size_t e) {
         for (std::size_t t = b; t < e; ++t) Tile(tx, ty, tz, tileStart[t], tileStart[t + 1], theta, ax, ay, az);
     });
 }

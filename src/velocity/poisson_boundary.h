@@ -29,7 +29,7 @@ namespace vorton::detail {
 
 class FreeSpacePotential {
 public:
-    static constexpr int kTile = 16;  ///< Targets per tile (one SIMD block).
+    static constexpr int kTile = 64;  ///< Max targets per tile (four SIMD blocks of 16).
 
     /// Bins the sources into blocks over `grid` and computes the moments (deterministic, parallel).
     void Build(const SourceSet& src, const UniformGrid& grid);
@@ -42,16 +42,18 @@ public:
 private:
     struct Block {
         double c[3];      ///< Expansion centre (geometric block centre).
-        double m[3];      ///< Monopole per component: Sum a_c.
-        double d[3][3];   ///< Dipole d[c][i] = Sum a_c y_i, y = x_p - centre.
-        double q[3][6];   ///< Quadrupole Sum a_c y_i y_j (xx, yy, zz, xy, xz, yz).
         double radius;    ///< max |y| over members (bounds clamped outliers too).
         double rhoMax;    ///< Largest core radius of the members.
         std::uint32_t count;
+        double m[3];      ///< Monopole per component: Sum a_c.
+        double d[3][3];   ///< Dipole d[c][i] = Sum a_c y_i, y = x_p - centre.
+        double q[3][6];   ///< Quadrupole Sum a_c y_i y_j (xx, yy, zz, xy, xz, yz).
     };
+    static constexpr int kRecord = 40;  ///< Floats per far-field record (36 used; see Far16).
     struct Level {
         int n[3];
         std::vector<Block> blocks;
+        std::vector<float> records;  ///< kRecord floats per block, the form Far16 evaluates.
     };
 
     void DirectScalar(std::size_t b, std::size_t e, const double x[3], double acc[3]) const;

@@ -190,9 +190,9 @@ TEST(FreeSpacePotential, MatchesDirectSumAndCoreLaw) {
 }
 
 TEST(FreeSpacePotential, TreecodeAgreesWithDirectOnRingBoundary) {
-    // Boundary values of the 4k ring with the default opening angle (0.4) against theta = 0: measured
-    // 4.9e-4 relative rms on the z = min face (quadrupole error ~ theta^3, with cancellation between the
-    // ring's opposite sides); 1e-3 is 2x that and still 30x below the 3 % velocity error of the Poisson path.
+    // Boundary values of the 4k ring with the default opening angle (0.5) against theta = 0: measured
+    // 1.03e-3 relative rms on the z = min face (4.9e-4 at theta = 0.4: quadrupole error ~ theta^3, with
+    // cancellation between the ring's opposite sides); the bound 2e-3 is 2x that.
     const auto ring = test::StandardRing(4000);
     Vec3Array pos, vort;
     std::vector<float> rad;
@@ -221,7 +221,7 @@ TEST(FreeSpacePotential, TreecodeAgreesWithDirectOnRingBoundary) {
         t[c].resize(n);
         e[c].resize(n);
     }
-    fs.Evaluate(targets.x.data(), targets.y.data(), targets.z.data(), tiles, 0.4, t[0].data(), t[1].data(), t[2].data());
+    fs.Evaluate(targets.x.data(), targets.y.data(), targets.z.data(), tiles, 0.5, t[0].data(), t[1].data(), t[2].data());
     fs.Evaluate(targets.x.data(), targets.y.data(), targets.z.data(), tiles, 0.0, e[0].data(), e[1].data(), e[2].data());
     double d2 = 0, r2 = 0;
     for (int c = 0; c < 3; ++c)
@@ -231,16 +231,17 @@ TEST(FreeSpacePotential, TreecodeAgreesWithDirectOnRingBoundary) {
         }
     const double rel = std::sqrt(d2 / r2);
     std::printf("boundary potential: %zu nodes, treecode vs direct relative rms %.2e\n", n, rel);
-    EXPECT_LT(rel, 1e-3);
+    EXPECT_LT(rel, 2e-3);
     EXPECT_GT(r2, 0.0);
 }
 
 TEST(PoissonVelocity, FreeSpaceBlobMatchesDirectField) {
     // A compact blob of vortons in free space on a box twice its fitted size: outside the blob the grid
     // velocity must match the direct Biot-Savart sum (same mollification) to the discretisation error.
-    // Measured (33^3 nodes, h = 0.11 = 0.37 delta): 0.60 % rms at interior nodes, 2.6 % on the faces
-    // (one-sided differences), and 2.2 % / 0.62 % on 17^3 / 33^3 nodes, i.e. second order. Bounds 1.5 %
-    // and 4 % flag a wrong sign, factor, boundary value or a first-order stencil.
+    // Measured (33^3 nodes, h = 0.11 = 0.37 delta): 0.85 % rms at interior nodes and 3.7 % on the faces;
+    // with exact boundary values (theta = 0) 0.56 % / 0.31 %, so the face part is the boundary treecode's
+    // error (1e-3 of A) differentiated over one cell, and the interior part is the grid's (2.2 % on 17^3
+    // nodes: second order). Bounds 1.5 % and 5 % flag a wrong sign, factor, boundary value or stencil.
     GaussianBlobDesc blob;
     blob.radius = 0.3f;
     blob.vorticity = {0.0f, 1.0f, 2.0f};
@@ -294,7 +295,7 @@ TEST(PoissonVelocity, FreeSpaceBlobMatchesDirectField) {
                     vg.nodes[0], vg.nodes[1], vg.nodes[2], rep.cycles, rep.residual, inner, count[0], faces, count[1]);
         EXPECT_GT(count[0], 1000);
         EXPECT_LT(inner, 0.015);
-        EXPECT_LT(faces, 0.04);
+        EXPECT_LT(faces, 0.05);
     });
 }
 
