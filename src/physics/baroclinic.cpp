@@ -41,10 +41,8 @@ void SplatSlabs(const UniformGrid& g, const Vec3Array& pos, PhysicsScratch& ps) 
         ++ps.splatStart[std::size_t(k) + 1];
     }
     for (int s = 0; s < slabs; ++s) ps.splatStart[s + 1] += ps.splatStart[s];
-    {
-        std::vector<std::uint32_t> fill(ps.splatStart.begin(), ps.splatStart.end() - 1);
-        for (std::size_t p = 0; p < np; ++p) ps.splatOrder[fill[ps.splatSlab[p]]++] = std::uint32_t(p);
-    }
+    ps.splatFill.assign(ps.splatStart.begin(), ps.splatStart.end() - 1);
+    for (std::size_t p = 0; p < np; ++p) ps.splatOrder[ps.splatFill[ps.splatSlab[p]]++] = std::uint32_t(p);
     for (int phase = 0; phase < 2; ++phase) {
         const std::size_t count = std::size_t((slabs - phase + 1) / 2);
         ParallelChunks(count, 1, [&](std::size_t b, std::size_t e) {

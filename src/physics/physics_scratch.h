@@ -50,7 +50,7 @@ struct PhysicsScratch {
     // Baroclinic: density deviation rho' on the grid nodes and its gradient.
     std::vector<float> density, gradRho[3];
     std::vector<float> splatValue;
-    std::vector<std::uint32_t> splatStart, splatOrder;
+    std::vector<std::uint32_t> splatStart, splatOrder, splatFill;
     std::vector<int> splatSlab;
 };
 

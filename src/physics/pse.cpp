@@ -282,14 +282,15 @@ void BuildPsePartition(const Vec3Array& pos, float cell, PsePartition* p) {
     p->cellKey.clear();
     p->cellStart.clear();
     if (n == 0) return;
-    // Exact bounds (min/max do not depend on order); huge extents clamp to 2^20 cells per axis, which
-    // only merges far-away cells (partners are still tested by distance), never drops a neighbour.
+    // Robust bounds (FitGrid's quantile box: a stray vorton far away does not stretch it). Vortons outside
+    // are clamped into the border cells, which only adds distance tests there, never drops a neighbour;
+    // likewise extents beyond 2^20 cells per axis.
+    const UniformGrid box = FitGrid(pos, nullptr, 1, 0.0f);
     double lo[3], hi[3];
     const std::vector<float>* axis[3] = {&pos.x, &pos.y, &pos.z};
     for (int a = 0; a < 3; ++a) {
-        const auto mm = std::minmax_element(axis[a]->begin(), axis[a]->end());
-        lo[a] = *mm.first;
-        hi[a] = *mm.second;
+        lo[a] = box.min[a];
+        hi[a] = box.Max()[a];
     }
     const double inv = 1.0 / double(cell);
     std::uint64_t dims[3];
