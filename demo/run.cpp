@@ -121,8 +121,8 @@ int Run(const Options& o) {
     }
     progress.Finish();
     if (recorder && !o.quiet)
-        std::printf("vorton-demo: wrote %d frames (%dx%d) to %s\n", frames.Written(), o.width, o.height,
-                    DirLabel(frames.Path()).c_str());
+        std::printf("vorton-demo: wrote %d frame%s (%dx%d) to %s\n", frames.Written(),
+                    frames.Written() == 1 ? "" : "s", o.width, o.height, DirLabel(frames.Path()).c_str());
     if (o.hash) std::printf("state-hash: %016" PRIx64 "\n", sim->StateHash());
     return 0;
 }
