@@ -56,6 +56,7 @@ struct CombustionSettings {
 };
 
 /// Settings of one simulation. Defaults reproduce the reference (SPEC §2) with the fixes applied.
+/// A new field must also be added to the snapshot's settings check (src/core/snapshot.cpp, SettingsFields).
 struct Settings {
     // --- Velocity from vorticity -----------------------------------------------------------------
     VelocityMethod velocityMethod = VelocityMethod::TreeGrid;  ///< Typical: TreeGrid (fast, smooth with mollify).
@@ -96,12 +97,28 @@ struct Settings {
     bool combustion = false;   ///< Fuel/flame/smoke channels and heat release (implies heat).
     CombustionSettings combustionConstants;
 
+    // --- Stability: adaptive sub-stepping (docs/robustness.md) ---------------------------------------
+    /// Splits a step into n equal sub-steps when the step would exceed a limit below: n is the smallest
+    /// count with max|u - ambientVelocity| (dt/n) / h <= substepCfl and max|grad u| (dt/n) <= substepGradient,
+    /// capped at maxSubsteps (h = smallest grid cell edge; u and grad u from the step's first velocity
+    /// evaluation, so the decision depends only on the state). Off in the library, on in vorton-demo.
+    bool adaptiveSubsteps = false;
+    /// CFL limit: how many grid cells a vorton (or body surface) may cross per sub-step. Typical 1.
+    float substepCfl = 1.0f;
+    /// Gradient limit on |grad u| dt (dimensionless, Frobenius norm of the velocity Jacobian). Typical 0.5.
+    float substepGradient = 0.5f;
+    /// Cap on sub-steps per step, in [1, 1024]; beyond it the step runs with maxSubsteps. Typical 16.
+    int maxSubsteps = 16;
+
     // --- Execution ---------------------------------------------------------------------------------
     /// Worker threads of the arena the simulation owns; 0 = hardware concurrency. Ignored when the host
     /// passes its own task_arena. Results are bit-identical for any value. Typical 2.
     int threads = 0;
-    std::uint32_t maxVortons = 0;  ///< Capacity; 0 = unlimited (vectors may grow). Typical 0 or 16384.
-    std::uint32_t maxTracers = 0;  ///< Capacity; 0 = unlimited. Typical 0 or 262144.
+    /// Capacity in vortons, <= 2^30; 0 = unlimited (arrays may grow). A fixed capacity is reserved by
+    /// Create, so the particle arrays (and the spans over them) never move; AddVortons beyond it returns
+    /// CapacityReached and emitters stop (StepStatus::capacityReached). Typical 0 or 16384.
+    std::uint32_t maxVortons = 0;
+    std::uint32_t maxTracers = 0;  ///< Capacity in tracers, <= 2^30, as maxVortons. Typical 0 or 262144.
     bool trackJerk = true;         ///< Keep 3 past positions per vorton to report jerk (SPEC §8).
 };
 

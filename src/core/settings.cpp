@@ -88,6 +88,12 @@ Status Validate(const Settings& s) {
     c.NonNegative("combustionConstants.heatOfCombustion", k.heatOfCombustion);
     c.Positive("combustionConstants.specificHeat", k.specificHeat);
     c.Require(s.threads >= 0 && s.threads <= 256, "threads", s.threads, "must be in [0, 256] (0 = hardware)");
+    c.Positive("substepCfl", s.substepCfl);
+    c.Positive("substepGradient", s.substepGradient);
+    c.Require(s.maxSubsteps >= 1 && s.maxSubsteps <= 1024, "maxSubsteps", s.maxSubsteps, "must be in [1, 1024]");
+    // Particle indices are 32-bit; a fixed capacity is reserved up front, so keep it to what can exist.
+    c.Require(s.maxVortons <= (1u << 30), "maxVortons", s.maxVortons, "must be <= 2^30 (0 = unlimited)");
+    c.Require(s.maxTracers <= (1u << 30), "maxTracers", s.maxTracers, "must be <= 2^30 (0 = unlimited)");
     return c.status;
 }
 
