@@ -30,6 +30,7 @@ std::string StatsLine(const Simulation& sim, const StepStatus& status, double ms
       << ",\"max_speed\":" << Num(d.maxSpeed) << ",\"centroid\":" << Arr(d.centroid)
       << ",\"jerk_mean\":" << (d.jerkValid ? Num(d.jerkMean) : "null")
       << ",\"jerk_rms\":" << (d.jerkValid ? Num(d.jerkRms) : "null") << ",\"substeps\":" << status.substeps
+      << ",\"capacity_reached\":" << (status.capacityReached ? "true" : "false")
       << (d.hasHeat ? ",\"total_heat\":" + Num(d.totalHeat) + ",\"max_temperature\":" + Num(d.maxTemperature) : "")
       << (d.hasFuel ? ",\"fuel_mass\":" + Num(d.fuelMass) : "")
       << ",\"ms_step\":" << Num(msStep) << ",\"ms_phases\":{";

@@ -172,12 +172,20 @@ Vec3 SampleVector(Vec3 value, Vec3 spread, const Birth& b, std::uint64_t seed, s
     return b.t * v.x + b.r * v.y + b.a * v.z;
 }
 
+// Stable in-place compaction by runs of survivors (the oldest particles die first and sit at the front, so
+// the survivors form long runs: one block move each instead of a branch per element).
 template <class T>
 void CompactVector(std::vector<T>& v, const std::vector<std::uint8_t>& dead) {
     if (v.empty()) return;
-    std::size_t w = 0;
-    for (std::size_t i = 0; i < dead.size(); ++i)
-        if (!dead[i]) v[w++] = v[i];
+    const std::size_t n = dead.size();
+    std::size_t w = 0, i = 0;
+    while (i < n) {
+        while (i < n && dead[i]) ++i;
+        const std::size_t start = i;
+        while (i < n && !dead[i]) ++i;
+        if (start != w) std::copy(v.begin() + std::ptrdiff_t(start), v.begin() + std::ptrdiff_t(i), v.begin() + std::ptrdiff_t(w));
+        w += i - start;
+    }
     v.resize(w);
 }
 
@@ -201,16 +209,13 @@ void CompactVortons(Simulation::Impl& s, const std::vector<std::uint8_t>& dead) 
     CompactVector(s.vortonLifetime, dead);
 }
 
-// Every per-tracer array (the tracer scalars are resampled after this stage, compacted for consistency).
+// Every per-tracer array. The tracer scalars are not moved: SampleTracerScalars, which runs right after
+// this stage, resizes and overwrites them all.
 void CompactTracers(Simulation::Impl& s, const std::vector<std::uint8_t>& dead) {
     CompactVec3(s.tracerPos, dead);
     CompactVec3(s.tracerVel, dead);
     CompactVector(s.tracerAge, dead);
     CompactVector(s.tracerLifetime, dead);
-    CompactVector(s.tracerTemperature, dead);
-    CompactVector(s.tracerFuel, dead);
-    CompactVector(s.tracerFlame, dead);
-    CompactVector(s.tracerSmoke, dead);
 }
 
 // age += dt in parallel; marks particles whose age reached a positive lifetime. Returns true if any died.

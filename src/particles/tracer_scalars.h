@@ -19,6 +19,7 @@ struct TracerScalarGrid {
     UniformGrid grid;
     std::vector<float> node[kMaxChannels];
     std::vector<float> values[kMaxChannels];  ///< Per-vorton splat values (V * scalar).
+    std::vector<float> interleaved;           ///< Normalised node values, channels 1.. interleaved per node.
     std::vector<std::uint32_t> slabStart, order;
     std::vector<int> slabOf;
 };

@@ -193,8 +193,29 @@ TEST(Scenes, CliRunsAnEmitterScene) {
     }
     std::remove(stats.c_str());
     EXPECT_EQ(lines, 6);
-    // 200 vortons/s and 5000 tracers/s for 6 steps of 1/30 s: 40 and 1000 (carry-over exact; the scene's
-    // dt 0.033333335 rounds to the float just above 1/30, so the running carry reaches 40 + 2e-6).
-    EXPECT_NE(last.find("\"vortons\":40,"), std::string::npos) << last;
+    // 260 vortons/s and 5000 tracers/s for 6 steps of 1/30 s: 52 and 1000 (carry-over exact; the scene's
+    // dt 0.033333335 rounds to the float just above 1/30, so the running carry reaches 52 + 3e-6).
+    EXPECT_NE(last.find("\"vortons\":52,"), std::string::npos) << last;
     EXPECT_NE(last.find("\"tracers\":1000,"), std::string::npos) << last;
+    EXPECT_NE(last.find("\"capacity_reached\":false"), std::string::npos) << last;
+
+    // A scene file with a tracer cap: the stats report when the emitter is stopped.
+    const std::string scene = "/tmp/vorton_test_scenes_cap_" + std::to_string(::getpid()) + ".json";
+    {
+        std::ofstream s(scene);
+        s << R"({"name": "cap", "simulation": {"dt": 0.1, "max_tracers": 25},
+                 "vortons": [{"type": "ring", "count": 200}],
+                 "emitters": [{"type": "tracer", "rate": 100}]})";
+    }
+    const test::CliResult c = test::RunCli("--scene " + scene + " --steps 3 --no-render --quiet --stats " + stats);
+    std::remove(scene.c_str());
+    ASSERT_EQ(c.exitCode, 0) << c.err;  // capacity is not an error
+    std::ifstream g(stats);
+    std::vector<std::string> rows;
+    while (std::getline(g, line)) rows.push_back(line);
+    std::remove(stats.c_str());
+    ASSERT_EQ(rows.size(), 3u);
+    EXPECT_NE(rows[1].find("\"capacity_reached\":false"), std::string::npos) << rows[1];  // 20 of 25
+    EXPECT_NE(rows[2].find("\"capacity_reached\":true"), std::string::npos) << rows[2];   // 10 wanted, 5 fit
+    EXPECT_NE(rows[2].find("\"tracers\":25,"), std::string::npos) << rows[2];
 }
