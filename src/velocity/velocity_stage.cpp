@@ -127,7 +127,7 @@ void EvaluateVelocity(Simulation::Impl& sim, const Vec3Array& vpos, const Vec3Ar
                                            s.poissonBoundary, s.poissonTolerance, s.poissonMaxCycles,
                                            &vc.velocityGrid, &vc.nodeVelocity);
         vc.hasNodeVelocity = true;
-    } else if (IsGridMethod(m) || haveTracers || s.stretching) {
+    } else if (IsGridMethod(m) || haveTracers || (s.stretching && m != VelocityMethod::DirectVortons)) {
         EvaluateAt(sim, *src, tree, vc.nodePositions, &vc.nodeVelocity);
         vc.hasNodeVelocity = true;
     }
