@@ -17,7 +17,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 here = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", "docs", "results")
-machine = open(os.path.join(here, "machine.txt")).read().strip() if os.path.exists(os.path.join(here, "machine.txt")) else ""
+machine = open(os.path.join(here, "machine.txt")).readline().strip() if os.path.exists(os.path.join(here, "machine.txt")) else ""
 
 def label(method, params):
     return method + (" " + params.replace(";", " ") if params else "")
