@@ -54,10 +54,10 @@ void Multigrid::Configure(const int nodes[3], const double cell[3]) {
         L.rowChunk = std::max<std::size_t>(1, kNodesPerChunk / std::size_t(std::max(ix, 1)));
         if (!sameSize)
             for (int c = 0; c < kComponents; ++c) {
-                // assign keeps capacity when shrinking; coarse boundaries must read as zero.
+                // Capacity is kept when a size comes back; coarse boundaries of u must read as zero.
                 L.u[c].assign(L.count, 0.0);
-                L.f[c].assign(L.count, 0.0);
-                L.r[c].assign(L.count, 0.0);
+                L.f[c].resize(L.count);
+                L.r[c].resize(L.count);
             }
 
         bool can[3];
@@ -77,9 +77,10 @@ void Multigrid::Configure(const int nodes[3], const double cell[3]) {
             }
         }
     }
-    mLevels.resize(l + 1);
+    // Levels beyond the count are kept (with their buffers) for when the grid grows again.
+    mCount = l + 1;
     // Row scratch per chunk: long enough for this level's rows and for the finer level's (restriction).
-    for (std::size_t q = 0; q < mLevels.size(); ++q) {
+    for (std::size_t q = 0; q < mCount; ++q) {
         Level& L = mLevels[q];
         L.scratchRow = std::size_t(std::max(L.n[0], q > 0 ? mLevels[q - 1].n[0] : 0)) + 8;
         const std::size_t chunks = L.rows ? (L.rows + L.rowChunk - 1) / L.rowChunk : 0;
@@ -89,7 +90,7 @@ void Multigrid::Configure(const int nodes[3], const double cell[3]) {
     mActive = top.rows > 0 && top.invDiag > 0;
     // The coarsest level is tiny (usually one interior node, solved exactly by one sweep); sweeps grow
     // with the square of its interior width for grids that could not be coarsened.
-    const Level& c = mLevels.back();
+    const Level& c = mLevels[mCount - 1];
     int width = 1;
     for (int a = 0; a < 3; ++a) width = std::max(width, c.hi[a] - c.lo[a] + 1);
     mCoarseSweeps = std::clamp(2 * width * width, 2, 1000);
@@ -113,6 +114,18 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void RowRelax(
     for (int m = 0; m < count; ++m) {
         const int i = 2 * m;
         u[i] = (wx * (w[i] + e[i]) + wy * (s[i] + n[i]) + wz * (b[i] + t[i]) - f[i]) * inv;
+    }
+}
+
+// The same with over-relaxation: u += omega (GS value - u) (red-black SOR smoothing, Yavneh 1996).
+__attribute__((target_clones("avx512f", "avx2", "default"))) void RowRelaxOver(
+    const double* __restrict w, const double* __restrict e, const double* __restrict s, const double* __restrict n,
+    const double* __restrict b, const double* __restrict t, const double* __restrict f, double* __restrict u,
+    int count, double wx, double wy, double wz, double inv, double omega) {
+    for (int m = 0; m < count; ++m) {
+        const int i = 2 * m;
+        const double gs = (wx * (w[i] + e[i]) + wy * (s[i] + n[i]) + wz * (b[i] + t[i]) - f[i]) * inv;
+        u[i] = u[i] + omega * (gs - u[i]);
     }
 }
 
@@ -155,7 +168,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void RowAxpyStrided
 
 }  // namespace
 
-void Multigrid::Smooth(Level& L, int sweeps) {
+void Multigrid::Smooth(Level& L, int sweeps, double omega) {
     const int ny = L.hi[1] - L.lo[1] + 1, len = L.hi[0] - L.lo[0] + 1;
     // Offsets along a collapsed axis are 0 (with weight 0), so the same loop serves 1-D, 2-D and 3-D.
     const std::size_t ox = L.n[0] > 1 ? 1 : 0, oy = L.n[1] > 1 ? L.stride[1] : 0, oz = L.n[2] > 1 ? L.stride[2] : 0;
@@ -173,8 +186,16 @@ void Multigrid::Smooth(Level& L, int sweeps) {
                         double* u = L.u[c].data() + x0;
                         // A collapsed axis reads a row of zeros (weight 0), never the written row itself.
                         const double* z = mZeros.data();
-                        RowRelax(ox ? u - 1 : z, ox ? u + 1 : z, oy ? u - oy : z, oy ? u + oy : z, oz ? u - oz : z,
-                                 oz ? u + oz : z, L.f[c].data() + x0, u, count, L.w[0], L.w[1], L.w[2], L.invDiag);
+                        const double* w = ox ? u - 1 : z;
+                        const double* e = ox ? u + 1 : z;
+                        const double* sn[2] = {oy ? u - oy : z, oy ? u + oy : z};
+                        const double* bt[2] = {oz ? u - oz : z, oz ? u + oz : z};
+                        const double* f = L.f[c].data() + x0;
+                        if (omega == 1.0)
+                            RowRelax(w, e, sn[0], sn[1], bt[0], bt[1], f, u, count, L.w[0], L.w[1], L.w[2], L.invDiag);
+                        else
+                            RowRelaxOver(w, e, sn[0], sn[1], bt[0], bt[1], f, u, count, L.w[0], L.w[1], L.w[2], L.invDiag,
+                                         omega);
                     }
                 }
             });
@@ -312,7 +333,7 @@ void Multigrid::FullMultigrid() {
     // and the Dirichlet values injected, the coarsest problem solved, then on each finer level the coarse
     // solution interpolated and improved by one V-cycle. Costs about one V-cycle and starts the iteration
     // near the discretisation error instead of at zero.
-    const std::size_t levels = mLevels.size();
+    const std::size_t levels = mCount;
     for (std::size_t l = 1; l < levels; ++l) {
         const Level& F = mLevels[l - 1];
         Level& C = mLevels[l];
@@ -332,7 +353,7 @@ void Multigrid::FullMultigrid() {
                     for (int c = 0; c < kComponents; ++c) C.u[c][cx] = F.u[c][fx];
                 }
     }
-    Smooth(mLevels[levels - 1], mCoarseSweeps);
+    Smooth(mLevels[levels - 1], mCoarseSweeps, 1.0);
     for (std::size_t l = levels - 1; l-- > 0;) {
         Level& F = mLevels[l];
         // Interior of F was zeroed by the restriction above (level 0: the caller's initial guess is
@@ -358,16 +379,16 @@ void Multigrid::FullMultigrid() {
 
 void Multigrid::VCycle(std::size_t l) {
     Level& L = mLevels[l];
-    if (l + 1 == mLevels.size()) {
-        Smooth(L, mCoarseSweeps);
+    if (l + 1 == mCount) {
+        Smooth(L, mCoarseSweeps, 1.0);
         return;
     }
-    Smooth(L, preSweeps);
+    Smooth(L, preSweeps, mOmega);
     Residual(L, nullptr, nullptr);
     Restrict(L, mLevels[l + 1], false);
     VCycle(l + 1);
     ProlongAdd(mLevels[l + 1], L);
-    Smooth(L, postSweeps);
+    Smooth(L, postSweeps, mOmega);
 }
 
 MultigridResult Multigrid::Solve(double tolerance, int maxCycles) {
@@ -380,6 +401,9 @@ MultigridResult Multigrid::Solve(double tolerance, int maxCycles) {
         return res;
     }
     Level& top = mLevels[0];
+    int active = 0;
+    for (int a = 0; a < 3; ++a) active += top.n[a] > 1 ? 1 : 0;
+    mOmega = active >= 2 ? relaxation : 1.0;
     double r2[kComponents], f2[kComponents], scale[kComponents];
     Residual(top, r2, f2);
     // |f| is the scale; a problem driven only by boundary values (f = 0) is measured against its initial
@@ -396,21 +420,21 @@ MultigridResult Multigrid::Solve(double tolerance, int maxCycles) {
     // The residual after each pre-smoothing serves both the restriction and the convergence test (one pass
     // fewer per cycle than testing after the post-smoothing): the solve ends after a pre-smoothing that meets
     // the tolerance, or after maxCycles complete V-cycles (and that last pre-smoothing).
-    if (fullMultigrid && mLevels.size() > 1 && rel >= tolerance && maxCycles > 0) {
+    if (fullMultigrid && mCount > 1 && rel >= tolerance && maxCycles > 0) {
         FullMultigrid();
         ++res.cycles;
     }
     while (rel >= tolerance) {
-        if (mLevels.size() == 1) {
+        if (mCount == 1) {
             if (res.cycles == maxCycles) break;
-            Smooth(top, mCoarseSweeps);
+            Smooth(top, mCoarseSweeps, 1.0);
             ++res.cycles;
             Residual(top, r2, nullptr);
             rel = relative();
             mHistory.push_back(rel);
             continue;
         }
-        Smooth(top, preSweeps);
+        Smooth(top, preSweeps, mOmega);
         Residual(top, r2, nullptr);
         rel = relative();
         mHistory.push_back(rel);
@@ -418,7 +442,7 @@ MultigridResult Multigrid::Solve(double tolerance, int maxCycles) {
         Restrict(top, mLevels[1], false);
         VCycle(1);
         ProlongAdd(mLevels[1], top);
-        Smooth(top, postSweeps);
+        Smooth(top, postSweeps, mOmega);
         ++res.cycles;
     }
     res.residual = rel;

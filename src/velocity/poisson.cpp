@@ -162,6 +162,7 @@ public:
     Vec3Array alpha, nodeAlpha;
     std::vector<std::size_t> boundaryIndex;  ///< Nodes on a face of a non-collapsed axis, in tiles.
     std::vector<std::uint32_t> tileStart;    ///< Tile t = boundaryIndex[tileStart[t] .. tileStart[t+1]).
+    std::vector<std::uint8_t> taken;         ///< Scratch of the tiling: node already in a tile.
     Vec3Array boundaryPos;
     std::vector<double> boundaryA[3];
     int boundaryNodes[3] = {0, 0, 0};        ///< Node counts boundaryIndex was built for.
@@ -253,7 +254,8 @@ PoissonReport PoissonVelocity(PoissonSolver& solver, const Vec3Array& pos, const
             // free-space sum gives each tile one interaction list.
             solver.boundaryIndex.clear();
             solver.tileStart.assign(1, 0);
-            std::vector<std::uint8_t> taken(count, 0);
+            std::vector<std::uint8_t>& taken = solver.taken;
+            taken.assign(count, 0);
             for (int a = 0; a < 3; ++a) {
                 if (g.Collapsed(a)) continue;
                 const int ua = (a + 1) % 3, va = (a + 2) % 3;

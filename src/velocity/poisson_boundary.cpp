@@ -73,7 +73,7 @@ void FreeSpacePotential::Build(const SourceSet& src, const UniformGrid& grid) {
         }
     });
     if (mActive < 3) {
-        mLevels.clear();
+        mLevelCount = 0;
         return;
     }
 
@@ -81,7 +81,9 @@ void FreeSpacePotential::Build(const SourceSet& src, const UniformGrid& grid) {
     std::size_t levels = 1;
     for (int m[3] = {leaf[0], leaf[1], leaf[2]}; m[0] > 1 || m[1] > 1 || m[2] > 1; ++levels)
         for (int& v : m) v = (v + 1) / 2;
-    mLevels.resize(levels);
+    // Levels beyond the count keep their buffers for when the grid grows again.
+    if (mLevels.size() < levels) mLevels.resize(levels);
+    mLevelCount = levels;
     for (std::size_t l = 0; l < levels; ++l) {
         Level& L = mLevels[l];
         for (int a = 0; a < 3; ++a) L.n[a] = l == 0 ? leaf[a] : (mLevels[l - 1].n[a] + 1) / 2;
@@ -158,7 +160,8 @@ void FreeSpacePotential::Build(const SourceSet& src, const UniformGrid& grid) {
     // Far-field records in float: centre, then per component c (offset 3 + 11 c): monopole m, dipole d (3),
     // scaled quadrupole 1.5 q_ii / 3 q_ij (6) and -tr(q)/2, so that
     //   A_c += m / R + (d.R - tr/2) / R^3 + (1.5 q_ii R_i^2 + 3 q_ij R_i R_j) / R^5.
-    for (Level& L : mLevels) {
+    for (std::size_t l = 0; l < levels; ++l) {
+        Level& L = mLevels[l];
         L.records.resize(L.blocks.size() * std::size_t(kRecord));
         ParallelChunks(L.blocks.size(), 256, [&](std::size_t b, std::size_t e) {
             for (std::size_t id = b; id < e; ++id) {
@@ -287,7 +290,7 @@ void FreeSpacePotential::Tile(const float* tx, const float* ty, const float* tz,
             hi[a] = std::max(hi[a], p[a]);
         }
     }
-    if (mLevels.empty()) {
+    if (mLevelCount == 0) {
         for (std::uint32_t k = 0; k < m; ++k) {
             const double x[3] = {px[k], py[k], pz[k]};
             double acc[3] = {0, 0, 0};
@@ -327,7 +330,7 @@ void FreeSpacePotential::Tile(const float* tx, const float* ty, const float* tz,
     };
     Item stack[8 * 64 + 8];
     int top = 0;
-    stack[top++] = {std::uint32_t(mLevels.size() - 1), 0};
+    stack[top++] = {std::uint32_t(mLevelCount - 1), 0};
     while (top > 0) {
         const Item it = stack[--top];
         const Level& L = mLevels[it.level];

@@ -63,7 +63,8 @@ private:
     UniformGrid mGrid;
     int mActive = 0;
     double mBlockSize[3] = {0, 0, 0};
-    std::vector<Level> mLevels;              ///< [0] = leaves.
+    std::vector<Level> mLevels;              ///< [0] = leaves; [0, mLevelCount) in use.
+    std::size_t mLevelCount = 0;
     std::vector<std::uint32_t> mStart;       ///< Leaf l holds sorted sources mStart[l] .. mStart[l+1].
     std::vector<std::uint32_t> mOrder;       ///< Sorted source index.
     std::vector<std::uint32_t> mLeafOf, mFill;

@@ -35,7 +35,8 @@ struct Solved {
 //   c = 1: a Gaussian bump with its exact (nonzero) boundary values;
 //   c = 2: like c = 0 with the opposite sign.
 // Returns the max nodal error of component 0 or 1 (`which`).
-Solved Manufactured(const int cells[3], const double L[3], int which, double tol = 1e-10, int cap = 40) {
+Solved Manufactured(const int cells[3], const double L[3], int which, double tol = 1e-10, int cap = 40,
+                    double relaxation = 1.2) {
     int nodes[3];
     double h[3];
     for (int a = 0; a < 3; ++a) {
@@ -44,6 +45,7 @@ Solved Manufactured(const int cells[3], const double L[3], int which, double tol
     }
     Multigrid mg;
     mg.Configure(nodes, h);
+    mg.relaxation = relaxation;
     const double s2 = 0.05;
     std::vector<double> exact[2];
     for (auto& e : exact) e.resize(mg.NodeCount());
@@ -136,26 +138,31 @@ TEST(Multigrid, SecondOrderOnCollapsedAxis) {
 }
 
 TEST(Multigrid, ResidualFallsByBoundedFactorPerCycle) {
-    // V(2,2) red-black Gauss-Seidel with full weighting: the textbook 3-D Poisson factor is ~0.1 per
-    // cycle (Trottenberg, Oosterlee & Schueller, "Multigrid", ch. 2-3); measured 0.075-0.107 here, anisotropic
-    // cells included. The bound 0.2 is 2x the measurement and independent of the grid size (h-independent
-    // convergence is the point of multigrid: plain Gauss-Seidel on 65^2 x 33 nodes gives ~0.999).
-    for (int r = 1; r <= 3; ++r) {
-        const int cells[3] = {8 << r, 8 << r, 4 << r};
-        const double L[3] = {1.0, 2.0, 0.5};
-        const Solved s = Manufactured(cells, L, 0, 1e-9, 40);
-        ASSERT_TRUE(s.result.converged);
-        ASSERT_GE(s.history.size(), 4u);
-        // history[0]: initial, [1]: after the first pre-smoothing, then one entry per complete cycle.
-        double worst = 0;
-        for (std::size_t c = 2; c < s.history.size(); ++c) worst = std::max(worst, s.history[c] / s.history[c - 1]);
-        std::printf("cells %dx%dx%d: cycles %d final residual %.2e worst factor per cycle %.3f\n", cells[0],
-                    cells[1], cells[2], s.result.cycles, s.result.residual, worst);
-        EXPECT_LT(worst, 0.2);
-        // Tolerance 1e-9 from ~1: about 9 cycles at 0.1 each; a cap of 13 allows the measured spread.
-        EXPECT_LE(s.result.cycles, 13);
-        EXPECT_LT(s.result.residual, 1e-9);
-    }
+    // V(2,2) red-black Gauss-Seidel with full weighting: the textbook 3-D Poisson factor is ~0.1 per cycle
+    // (Trottenberg, Oosterlee & Schueller, "Multigrid", ch. 2-3); measured 0.075-0.107 here (anisotropic
+    // cells included) with plain Gauss-Seidel, and 0.021-0.039 with the default over-relaxation 1.2. Bounds
+    // 0.2 and 0.1 are 2-2.5x the measurements, independent of the grid size (h-independent convergence is
+    // the point of multigrid: plain Gauss-Seidel on 65^2 x 33 nodes gives ~0.999 per sweep), and the second
+    // fails if the over-relaxation is lost.
+    for (double omega : {1.0, 1.2})
+        for (int r = 1; r <= 3; ++r) {
+            const int cells[3] = {8 << r, 8 << r, 4 << r};
+            const double L[3] = {1.0, 2.0, 0.5};
+            const Solved s = Manufactured(cells, L, 0, 1e-9, 40, omega);
+            ASSERT_TRUE(s.result.converged);
+            ASSERT_GE(s.history.size(), 4u);
+            // history[0]: initial, [1]: after the full-multigrid start and a pre-smoothing, then one entry
+            // per complete cycle.
+            double worst = 0;
+            for (std::size_t c = 2; c < s.history.size(); ++c) worst = std::max(worst, s.history[c] / s.history[c - 1]);
+            std::printf("omega %.1f cells %dx%dx%d: cycles %d final residual %.2e worst factor per cycle %.3f\n",
+                        omega, cells[0], cells[1], cells[2], s.result.cycles, s.result.residual, worst);
+            EXPECT_LT(worst, omega == 1.0 ? 0.2 : 0.1);
+            // Tolerance 1e-9 from ~1: measured 8 cycles (plain) and 5-6 (over-relaxed), full-multigrid start
+            // included.
+            EXPECT_LE(s.result.cycles, omega == 1.0 ? 10 : 8);
+            EXPECT_LT(s.result.residual, 1e-9);
+        }
 }
 
 TEST(Multigrid, ReportsCapWhenNotConverged) {
