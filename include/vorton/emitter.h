@@ -66,9 +66,9 @@ struct EmitterDesc {
     float radius = 0.1f;                     ///< Vorton radius r (m), > 0. Typical: spacing * 0.62.
     float temperature = 0.0f;                ///< K; 0 = ambient (Settings::ambientTemperature). Needs heat.
     float temperatureSpread = 0.0f;          ///< +- K; temperature - spread must stay > 0.
-    float fuel = 0.0f;                       ///< Fuel mass fraction; fuel +- spread within [0, 1]. Needs combustion.
+    float fuel = 0.0f;  ///< Fuel mass fraction; fuel +- spread within [0, 1]. Needs combustion.
     float fuelSpread = 0.0f;
-    float flame = 0.0f;                      ///< Flame mass fraction; worst-case fuel + flame <= 1.
+    float flame = 0.0f;  ///< Flame mass fraction; worst-case fuel + flame <= 1.
     float flameSpread = 0.0f;
 
     /// Seed of the counter-based generator (with the step and the emission index). Typical: 1, 2, ...

@@ -33,8 +33,12 @@ const char* const kShapes[] = {"box", "ring"};
 
 }  // namespace
 
-const char* ToString(EmitterType t) { return std::size_t(t) < 2 ? kTypes[std::size_t(t)] : "unknown"; }
-const char* ToString(EmitterShape s) { return std::size_t(s) < 2 ? kShapes[std::size_t(s)] : "unknown"; }
+const char* ToString(EmitterType t) {
+    return std::size_t(t) < 2 ? kTypes[std::size_t(t)] : "unknown";
+}
+const char* ToString(EmitterShape s) {
+    return std::size_t(s) < 2 ? kShapes[std::size_t(s)] : "unknown";
+}
 bool Parse(const std::string& name, EmitterType* out) {
     for (std::size_t i = 0; i < 2; ++i)
         if (name == kTypes[i]) {
@@ -55,7 +59,8 @@ bool Parse(const std::string& name, EmitterShape* out) {
 Status Validate(const EmitterDesc& d) {
     Status st;
     auto require = [&](bool ok, const char* field, double v, const char* expect) {
-        if (st.ok() && !ok) st = Status::Invalid(std::string("emitter.") + field + " = " + Num(v) + ": " + expect);
+        if (st.ok() && !ok)
+            st = Status::Invalid(std::string("emitter.") + field + " = " + Num(v) + ": " + expect);
     };
     auto vec = [&](const char* field, Vec3 v) {
         for (int a = 0; a < 3; ++a) {
@@ -69,11 +74,16 @@ Status Validate(const EmitterDesc& d) {
             require(std::isfinite(v[a]) && v[a] >= 0, f.c_str(), v[a], "must be finite and >= 0");
         }
     };
-    require(d.type == EmitterType::Tracer || d.type == EmitterType::Vorton, "type", int(d.type), "unknown type");
-    require(d.shape == EmitterShape::Box || d.shape == EmitterShape::Ring, "shape", int(d.shape), "unknown shape");
-    require(std::isfinite(d.rate) && d.rate >= 0 && d.rate <= 1e9f, "rate", d.rate, "must be in [0, 1e9] particles/s");
-    require(std::isfinite(d.maxAge) && d.maxAge >= 0, "maxAge", d.maxAge, "must be finite and >= 0 s (0 = never)");
-    require(std::isfinite(d.period) && d.period >= 0, "period", d.period, "must be finite and >= 0 s (0 = always on)");
+    require(d.type == EmitterType::Tracer || d.type == EmitterType::Vorton, "type", int(d.type),
+            "unknown type");
+    require(d.shape == EmitterShape::Box || d.shape == EmitterShape::Ring, "shape", int(d.shape),
+            "unknown shape");
+    require(std::isfinite(d.rate) && d.rate >= 0 && d.rate <= 1e9f, "rate", d.rate,
+            "must be in [0, 1e9] particles/s");
+    require(std::isfinite(d.maxAge) && d.maxAge >= 0, "maxAge", d.maxAge,
+            "must be finite and >= 0 s (0 = never)");
+    require(std::isfinite(d.period) && d.period >= 0, "period", d.period,
+            "must be finite and >= 0 s (0 = always on)");
     require(std::isfinite(d.duty) && d.duty > 0 && d.duty <= 1, "duty", d.duty, "must be in (0, 1]");
     vec("min", d.min);
     vec("max", d.max);
@@ -84,10 +94,12 @@ Status Validate(const EmitterDesc& d) {
     vec("center", d.center);
     vec("axis", d.axis);
     require(!(d.shape == EmitterShape::Ring && Length(d.axis) == 0), "axis", 0, "must be non-zero");
-    require(std::isfinite(d.ringRadius) && d.ringRadius > 0, "ringRadius", d.ringRadius, "must be finite and > 0");
-    require(std::isfinite(d.ringWidth) && d.ringWidth >= 0 && d.ringWidth < 2 * d.ringRadius, "ringWidth", d.ringWidth,
-            "must be in [0, 2 ringRadius)");
-    require(std::isfinite(d.ringHeight) && d.ringHeight >= 0, "ringHeight", d.ringHeight, "must be finite and >= 0");
+    require(std::isfinite(d.ringRadius) && d.ringRadius > 0, "ringRadius", d.ringRadius,
+            "must be finite and > 0");
+    require(std::isfinite(d.ringWidth) && d.ringWidth >= 0 && d.ringWidth < 2 * d.ringRadius, "ringWidth",
+            d.ringWidth, "must be in [0, 2 ringRadius)");
+    require(std::isfinite(d.ringHeight) && d.ringHeight >= 0, "ringHeight", d.ringHeight,
+            "must be finite and >= 0");
     vec("velocity", d.velocity);
     spread("velocitySpread", d.velocitySpread);
     vec("vorticity", d.vorticity);
@@ -98,13 +110,16 @@ Status Validate(const EmitterDesc& d) {
     require(std::isfinite(d.temperatureSpread) && d.temperatureSpread >= 0 &&
                 (d.temperature == 0 || d.temperatureSpread < d.temperature),
             "temperatureSpread", d.temperatureSpread, "must be >= 0 and < temperature");
-    require(std::isfinite(d.fuelSpread) && d.fuelSpread >= 0, "fuelSpread", d.fuelSpread, "must be finite and >= 0");
-    require(std::isfinite(d.flameSpread) && d.flameSpread >= 0, "flameSpread", d.flameSpread, "must be finite and >= 0");
+    require(std::isfinite(d.fuelSpread) && d.fuelSpread >= 0, "fuelSpread", d.fuelSpread,
+            "must be finite and >= 0");
+    require(std::isfinite(d.flameSpread) && d.flameSpread >= 0, "flameSpread", d.flameSpread,
+            "must be finite and >= 0");
     require(std::isfinite(d.fuel) && d.fuel - d.fuelSpread >= 0 && d.fuel + d.fuelSpread <= 1, "fuel", d.fuel,
             "fuel +- fuelSpread must stay in [0, 1]");
     require(std::isfinite(d.flame) && d.flame - d.flameSpread >= 0 &&
                 d.fuel + d.fuelSpread + d.flame + d.flameSpread <= 1,
-            "flame", d.flame, "flame - flameSpread must be >= 0 and fuel + fuelSpread + flame + flameSpread <= 1");
+            "flame", d.flame,
+            "flame - flameSpread must be >= 0 and fuel + fuelSpread + flame + flameSpread <= 1");
     return st;
 }
 
@@ -114,7 +129,19 @@ namespace {
 
 // Random streams of one emitted particle (one counter-based draw each).
 enum Stream : std::uint64_t {
-    kPos0 = 0, kPos1, kPos2, kBirth, kVel0, kVel1, kVel2, kVort0, kVort1, kVort2, kTemperature, kFuel, kFlame,
+    kPos0 = 0,
+    kPos1,
+    kPos2,
+    kBirth,
+    kVel0,
+    kVel1,
+    kVel2,
+    kVort0,
+    kVort1,
+    kVort2,
+    kTemperature,
+    kFuel,
+    kFlame,
 };
 
 constexpr double kTwoPi = 6.28318530717958647692;
@@ -143,7 +170,8 @@ Birth SampleBirth(const EmitterDesc& d, const Frame& frame, std::uint64_t step, 
     Birth b;
     if (d.shape == EmitterShape::Box) {
         const Vec3 ext = d.max - d.min;
-        b.position = {d.min.x + ext.x * Uniform01(seed, step, index, kPos0), d.min.y + ext.y * Uniform01(seed, step, index, kPos1),
+        b.position = {d.min.x + ext.x * Uniform01(seed, step, index, kPos0),
+                      d.min.y + ext.y * Uniform01(seed, step, index, kPos1),
                       d.min.z + ext.z * Uniform01(seed, step, index, kPos2)};
         b.t = {1, 0, 0};
         b.r = {0, 1, 0};
@@ -164,8 +192,8 @@ Birth SampleBirth(const EmitterDesc& d, const Frame& frame, std::uint64_t step, 
 }
 
 // Template + spread * U(-1, 1) per component, in the birth frame (world axes for boxes).
-Vec3 SampleVector(Vec3 value, Vec3 spread, const Birth& b, std::uint64_t seed, std::uint64_t step, std::uint64_t index,
-                  std::uint64_t stream) {
+Vec3 SampleVector(Vec3 value, Vec3 spread, const Birth& b, std::uint64_t seed, std::uint64_t step,
+                  std::uint64_t index, std::uint64_t stream) {
     const Vec3 v{value.x + spread.x * UniformSigned(seed, step, index, stream),
                  value.y + spread.y * UniformSigned(seed, step, index, stream + 1),
                  value.z + spread.z * UniformSigned(seed, step, index, stream + 2)};
@@ -183,7 +211,9 @@ void CompactVector(std::vector<T>& v, const std::vector<std::uint8_t>& dead) {
         while (i < n && dead[i]) ++i;
         const std::size_t start = i;
         while (i < n && !dead[i]) ++i;
-        if (start != w) std::copy(v.begin() + std::ptrdiff_t(start), v.begin() + std::ptrdiff_t(i), v.begin() + std::ptrdiff_t(w));
+        if (start != w)
+            std::copy(v.begin() + std::ptrdiff_t(start), v.begin() + std::ptrdiff_t(i),
+                      v.begin() + std::ptrdiff_t(w));
         w += i - start;
     }
     v.resize(w);
@@ -219,7 +249,8 @@ void CompactTracers(Simulation::Impl& s, const std::vector<std::uint8_t>& dead) 
 }
 
 // age += dt in parallel; marks particles whose age reached a positive lifetime. Returns true if any died.
-bool AgeAndMark(std::vector<float>& age, const std::vector<float>& lifetime, float dt, std::vector<std::uint8_t>* dead) {
+bool AgeAndMark(std::vector<float>& age, const std::vector<float>& lifetime, float dt,
+                std::vector<std::uint8_t>* dead) {
     const std::size_t n = age.size();
     dead->assign(n, 0);
     ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
@@ -245,7 +276,8 @@ void EmitTracers(Simulation::Impl& s, const EmitterState& em, std::size_t count,
         for (std::size_t j = b; j < e; ++j) {
             const std::uint64_t index = em.emitted + j;
             const Birth birth = SampleBirth(d, frame, step, index);
-            const float tau = dt * ((float(count - j) - Uniform01(d.seed, step, index, kBirth)) / float(count));
+            const float tau =
+                dt * ((float(count - j) - Uniform01(d.seed, step, index, kBirth)) / float(count));
             const Vec3 v = SampleVector(d.velocity, d.velocitySpread, birth, d.seed, step, index, kVel0);
             s.tracerPos.set(base + j, birth.position + v * tau);
             s.tracerVel.set(base + j, v);
@@ -279,7 +311,8 @@ void EmitVortons(Simulation::Impl& s, const EmitterState& em, std::size_t count,
             const std::uint64_t index = em.emitted + j;
             const std::size_t i = base + j;
             const Birth birth = SampleBirth(d, frame, step, index);
-            const float tau = dt * ((float(count - j) - Uniform01(d.seed, step, index, kBirth)) / float(count));
+            const float tau =
+                dt * ((float(count - j) - Uniform01(d.seed, step, index, kBirth)) / float(count));
             const Vec3 v = SampleVector(d.velocity, d.velocitySpread, birth, d.seed, step, index, kVel0);
             s.pos.set(i, birth.position + v * tau);
             s.vel.set(i, v);
@@ -287,12 +320,15 @@ void EmitVortons(Simulation::Impl& s, const EmitterState& em, std::size_t count,
             s.radius[i] = d.radius;
             s.vortonAge[i] = tau;
             s.vortonLifetime[i] = d.maxAge;
-            if (set.heat) s.temperature[i] = t0 + d.temperatureSpread * UniformSigned(d.seed, step, index, kTemperature);
+            if (set.heat)
+                s.temperature[i] =
+                    t0 + d.temperatureSpread * UniformSigned(d.seed, step, index, kTemperature);
             if (set.combustion) {
                 const float fuel = d.fuel + d.fuelSpread * UniformSigned(d.seed, step, index, kFuel);
                 const float flame = d.flame + d.flameSpread * UniformSigned(d.seed, step, index, kFlame);
                 s.fuel[i] = fuel;
-                s.flame[i] = std::min(flame, 1.0f - fuel);  // only guards round-off: Validate bounds the sum by 1
+                s.flame[i] =
+                    std::min(flame, 1.0f - fuel);  // only guards round-off: Validate bounds the sum by 1
             }
         }
     });
@@ -332,7 +368,8 @@ void EmitAndKill(Simulation::Impl& s, float dt, bool* capacityReached) {
     constexpr std::size_t kUnlimited = std::numeric_limits<std::size_t>::max();
     for (EmitterState& em : s.emitters) {
         const EmitterDesc& d = em.desc;
-        if (d.period > 0.0f && std::fmod(s.time, double(d.period)) >= double(d.duty) * d.period) continue;  // off phase
+        if (d.period > 0.0f && std::fmod(s.time, double(d.period)) >= double(d.duty) * d.period)
+            continue;  // off phase
         em.carry += double(d.rate) * double(dt);
         const double whole = std::floor(em.carry);
         em.carry -= whole;
@@ -383,8 +420,14 @@ Status Simulation::RemoveEmitter(EmitterHandle handle) {
     return Status::Invalid("emitter handle " + std::to_string(handle.id) + ": no such emitter");
 }
 
-std::size_t Simulation::EmitterCount() const { return mImpl->emitters.size(); }
-Span<const float> Simulation::VortonAges() const { return {mImpl->vortonAge.data(), mImpl->vortonAge.size()}; }
-Span<const float> Simulation::TracerAges() const { return {mImpl->tracerAge.data(), mImpl->tracerAge.size()}; }
+std::size_t Simulation::EmitterCount() const {
+    return mImpl->emitters.size();
+}
+Span<const float> Simulation::VortonAges() const {
+    return {mImpl->vortonAge.data(), mImpl->vortonAge.size()};
+}
+Span<const float> Simulation::TracerAges() const {
+    return {mImpl->tracerAge.data(), mImpl->tracerAge.size()};
+}
 
 }  // namespace vorton

@@ -40,7 +40,8 @@ void SplatChannels(TracerScalarGrid& g, const Vec3Array& pos, int channels) {
     g.slabOf.resize(np);
     for (std::size_t p = 0; p < np; ++p) {
         int k = 0;
-        if (!grid.Collapsed(2)) k = std::clamp(int(std::floor((pos.z[p] - grid.min.z) / grid.cell[2])), 0, slabs - 1);
+        if (!grid.Collapsed(2))
+            k = std::clamp(int(std::floor((pos.z[p] - grid.min.z) / grid.cell[2])), 0, slabs - 1);
         g.slabOf[p] = k;
         ++g.slabStart[std::size_t(k) + 1];
     }
@@ -82,10 +83,13 @@ void Gather(const float* node, const std::size_t (&idx)[8], const float (&w)[8],
 
 }  // namespace
 
-bool HasTracerScalars(const Settings& s) { return s.heat || s.combustion; }
+bool HasTracerScalars(const Settings& s) {
+    return s.heat || s.combustion;
+}
 
 void AppendAmbientTracerScalars(Simulation::Impl& s, std::size_t count) {
-    if (s.settings.heat) s.tracerTemperature.resize(s.tracerTemperature.size() + count, s.settings.ambientTemperature);
+    if (s.settings.heat)
+        s.tracerTemperature.resize(s.tracerTemperature.size() + count, s.settings.ambientTemperature);
     if (s.settings.combustion) {
         s.tracerFuel.resize(s.tracerFuel.size() + count, 0.0f);
         s.tracerFlame.resize(s.tracerFlame.size() + count, 0.0f);
@@ -144,7 +148,8 @@ void SampleTracerScalars(Simulation::Impl& s) {
         ParallelChunks(g.grid.NodeCount(), 4096, [&](std::size_t b, std::size_t e) {
             for (std::size_t n = b; n < e; ++n) {
                 const float inv = 1.0f / std::max(g.node[kVolume][n], fullVolume);
-                for (int c = 1; c < channels; ++c) g.interleaved[n * std::size_t(channels - 1) + std::size_t(c - 1)] = g.node[c][n] * inv;
+                for (int c = 1; c < channels; ++c)
+                    g.interleaved[n * std::size_t(channels - 1) + std::size_t(c - 1)] = g.node[c][n] * inv;
             }
         });
     }
@@ -162,7 +167,8 @@ void SampleTracerScalars(Simulation::Impl& s) {
         for (std::size_t i = b; i < e; ++i) {
             const float px = s.tracerPos.x[i], py = s.tracerPos.y[i], pz = s.tracerPos.z[i];
             float v[TracerScalarGrid::kMaxChannels] = {0, 0, 0, 0, 0};
-            if (haveGrid && px >= lo.x && px <= hi.x && py >= lo.y && py <= hi.y && pz >= lo.z && pz <= hi.z) {
+            if (haveGrid && px >= lo.x && px <= hi.x && py >= lo.y && py <= hi.y && pz >= lo.z &&
+                pz <= hi.z) {
                 const float t[3] = {(px - lo.x) * inv[0], (py - lo.y) * inv[1], (pz - lo.z) * inv[2]};
                 const int n3[3] = {nx, ny, nz};
                 int i0[3];
@@ -173,9 +179,10 @@ void SampleTracerScalars(Simulation::Impl& s) {
                 }
                 const std::size_t base = gr.Index(i0[0], i0[1], i0[2]);
                 const std::size_t sy = std::size_t(nx), sz = std::size_t(nx) * std::size_t(ny);
-                const std::size_t idx[8] = {base, base + 1, base + sy, base + sy + 1,
+                const std::size_t idx[8] = {base,      base + 1,      base + sy,      base + sy + 1,
                                             base + sz, base + sz + 1, base + sz + sy, base + sz + sy + 1};
-                const float wx[2] = {1.0f - f[0], f[0]}, wy[2] = {1.0f - f[1], f[1]}, wz[2] = {1.0f - f[2], f[2]};
+                const float wx[2] = {1.0f - f[0], f[0]}, wy[2] = {1.0f - f[1], f[1]},
+                            wz[2] = {1.0f - f[2], f[2]};
                 float w[8];
                 for (int q = 0; q < 8; ++q) w[q] = wx[q & 1] * wy[(q >> 1) & 1] * wz[q >> 2];
                 if (stride == 4)

@@ -15,7 +15,8 @@ using namespace vorton;
 namespace {
 
 bool SameFloats(Span<const float> a, Span<const float> b) {
-    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0);
+    return a.size() == b.size() &&
+           (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0);
 }
 
 // > 512 tracers emitted per step (several emission chunks), vortons with every template and spread, kills
@@ -95,7 +96,8 @@ TEST(EmitterDeterminism, EveryStepAllThreadCounts) {
         for (std::size_t o = 0; o < others.size(); ++o) {
             const StepStatus os = others[o]->Step(1.0f / 30);
             ASSERT_TRUE(os.ok()) << os.status.message;
-            ASSERT_EQ(rs.capacityReached, os.capacityReached) << "threads " << threads[o] << " step " << k + 1;
+            ASSERT_EQ(rs.capacityReached, os.capacityReached)
+                << "threads " << threads[o] << " step " << k + 1;
             std::string where;
             ASSERT_TRUE(test::SameState(*ref, *others[o], &where))
                 << "threads " << threads[o] << " step " << k + 1 << ": " << where << " hash " << std::hex
@@ -117,8 +119,9 @@ TEST(EmitterDeterminism, EveryStepAllThreadCounts) {
     float tmax = 0;
     for (float x : ref->TracerScalars().temperature) tmax = std::max(tmax, x);
     EXPECT_GT(tmax, 350.0f);
-    std::printf("emitter scene final hash %016llx, %zu vortons, %zu tracers, capped %d steps, max tracer T %.1f K\n",
-                (unsigned long long)ref->StateHash(), ref->VortonCount(), ref->TracerCount(), capped, tmax);
+    std::printf(
+        "emitter scene final hash %016llx, %zu vortons, %zu tracers, capped %d steps, max tracer T %.1f K\n",
+        (unsigned long long)ref->StateHash(), ref->VortonCount(), ref->TracerCount(), capped, tmax);
 }
 
 TEST(EmitterDeterminism, FlameSceneAllThreadCounts) {
@@ -141,7 +144,8 @@ TEST(EmitterDeterminism, FlameSceneAllThreadCounts) {
         for (std::size_t o = 0; o < others.size(); ++o) {
             ASSERT_TRUE(others[o]->Step(1.0f / 30).ok());
             std::string where;
-            ASSERT_TRUE(test::SameState(*ref, *others[o], &where)) << "run " << o << " step " << k + 1 << ": " << where;
+            ASSERT_TRUE(test::SameState(*ref, *others[o], &where))
+                << "run " << o << " step " << k + 1 << ": " << where;
         }
     }
     EXPECT_GT(ref->VortonCount(), 300u);  // 600/s for 2/3 s

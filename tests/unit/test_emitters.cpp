@@ -282,7 +282,8 @@ TEST(Emitters, RemoveAndValidation) {
         {"emitter.flame", [](EmitterDesc& d) { d.fuel = 0.6f, d.flame = 0.5f; }},
         {"emitter.temperatureSpread", [](EmitterDesc& d) { d.temperature = 300, d.temperatureSpread = 400; }},
         {"emitter.velocitySpread[2]", [](EmitterDesc& d) { d.velocitySpread.z = -1; }},
-        {"emitter.ringWidth", [](EmitterDesc& d) { d.shape = EmitterShape::Ring, d.ringWidth = 2 * d.ringRadius; }},
+        {"emitter.ringWidth",
+         [](EmitterDesc& d) { d.shape = EmitterShape::Ring, d.ringWidth = 2 * d.ringRadius; }},
     };
     for (const Case& c : cases) {
         EmitterDesc d;
@@ -335,14 +336,15 @@ TEST(TracerScalars, SampleTheVortonFields) {
                 v.flame = 0.2f;
                 block.push_back(v);
             }
-    auto sim = test::MakeSim(s, block, {{0, 0, 0}, {0.1f, -0.2f, 0.15f}, {3, 0, 0}, {0, 0, -5}, {0.5f, 0.5f, 0.5f}});
+    auto sim =
+        test::MakeSim(s, block, {{0, 0, 0}, {0.1f, -0.2f, 0.15f}, {3, 0, 0}, {0, 0, -5}, {0.5f, 0.5f, 0.5f}});
     ASSERT_TRUE(sim->Step(0.01f).ok());
     const TracerScalarSpans t = sim->TracerScalars();
     ASSERT_EQ(t.temperature.size(), 5u);
     ASSERT_EQ(t.smoke.size(), 5u);
     for (int i = 0; i < 2; ++i) {
-        std::printf("interior tracer %d: T %.6g fuel %.6g flame %.6g smoke %.6g\n", i, t.temperature[i], t.fuel[i],
-                    t.flame[i], t.smoke[i]);
+        std::printf("interior tracer %d: T %.6g fuel %.6g flame %.6g smoke %.6g\n", i, t.temperature[i],
+                    t.fuel[i], t.flame[i], t.smoke[i]);
         // Interior: the volume-weighted mean; 0.5 % covers splat aliasing of the lattice on the fitted grid
         // (a normalisation by the full cell volume read 374 K at the centre).
         EXPECT_NEAR(t.temperature[i], 400.0f, 0.5f) << i;

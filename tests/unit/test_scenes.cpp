@@ -19,15 +19,18 @@ namespace {
 bool AllFinite(Span<const float> s) {
     return std::all_of(s.begin(), s.end(), [](float v) { return std::isfinite(v); });
 }
-bool AllFinite(const Vec3Span& s) { return AllFinite(s.x) && AllFinite(s.y) && AllFinite(s.z); }
+bool AllFinite(const Vec3Span& s) {
+    return AllFinite(s.x) && AllFinite(s.y) && AllFinite(s.z);
+}
 
 Status Parse(const std::string& text) {
     io::Scene scene;
     return io::ParseScene(text, "test.json", &scene);
 }
 
-const std::set<std::string> kIssueScenes = {"jet-ring",          "vortex-sheet", "vortex-tube", "crossed-tubes", "heavy-ball",
-                                             "light-under-heavy", "plume",        "candle",      "large-flame"};
+const std::set<std::string> kIssueScenes = {"jet-ring",      "vortex-sheet", "vortex-tube",
+                                            "crossed-tubes", "heavy-ball",   "light-under-heavy",
+                                            "plume",         "candle",       "large-flame"};
 
 }  // namespace
 
@@ -89,7 +92,8 @@ TEST(Scenes, DistributionsOfTheNewScenes) {
     EXPECT_NEAR(double(v.size()), 1500.0, 150.0);  // count is approximate (lattice rounding), within 10 %
     double sum[3] = {0, 0, 0};
     for (const VortonDesc& d : v)
-        for (int a = 0; a < 3; ++a) sum[a] += d.vorticity[a] * 4.18879020 * double(d.radius) * d.radius * d.radius;
+        for (int a = 0; a < 3; ++a)
+            sum[a] += d.vorticity[a] * 4.18879020 * double(d.radius) * d.radius * d.radius;
     // n x dU = z x (2, 0, 0) = (0, 2, 0); times the area 3: 6 (float radii: 1e-5 relative).
     EXPECT_NEAR(sum[1], 6.0, 6e-5);
     EXPECT_NEAR(sum[0], 0.0, 1e-9);
@@ -130,28 +134,39 @@ TEST(Scenes, BadEmitterInputNamesTheJsonPath) {
         {R"({"emitters": {"type": "tracer"}})", "$.emitters: expected a list"},
         {R"({"emitters": [{"rate": 5}]})", "$.emitters[0].type: missing emitter type"},
         {R"({"emitters": [{"type": "smoke"}]})", "$.emitters[0].type: unknown emitter type"},
-        {R"({"emitters": [{"type": "tracer"}, {"type": "tracer", "rate": -3}]})", "$.emitters[1].rate: value -3 out of range"},
-        {R"({"emitters": [{"type": "tracer", "max_age": "long"}]})", "$.emitters[0].max_age: expected a number"},
-        {R"({"emitters": [{"type": "tracer", "vorticity": [1, 0, 0]}]})", "$.emitters[0].vorticity: unknown key"},
-        {R"({"emitters": [{"type": "tracer", "min": [0, 0, 0], "max": [1, -1, 1]}]})", "$.emitters[0].max: must be >= min"},
+        {R"({"emitters": [{"type": "tracer"}, {"type": "tracer", "rate": -3}]})",
+         "$.emitters[1].rate: value -3 out of range"},
+        {R"({"emitters": [{"type": "tracer", "max_age": "long"}]})",
+         "$.emitters[0].max_age: expected a number"},
+        {R"({"emitters": [{"type": "tracer", "vorticity": [1, 0, 0]}]})",
+         "$.emitters[0].vorticity: unknown key"},
+        {R"({"emitters": [{"type": "tracer", "min": [0, 0, 0], "max": [1, -1, 1]}]})",
+         "$.emitters[0].max: must be >= min"},
         {R"({"emitters": [{"type": "tracer", "shape": "cone"}]})", "$.emitters[0].shape: unknown shape"},
         {R"({"emitters": [{"type": "tracer", "shape": "ring", "ring_radius": 0.5, "ring_width": 1.0}]})",
          "$.emitters[0].ring_width: must be < 2 ring_radius"},
-        {R"({"emitters": [{"type": "tracer", "shape": "box", "ring_radius": 0.5}]})", "$.emitters[0].ring_radius: unknown key"},
-        {R"({"emitters": [{"type": "tracer", "velocity_spread": [0, -1, 0]}]})", "$.emitters[0].velocity_spread[1]: a spread must be >= 0"},
+        {R"({"emitters": [{"type": "tracer", "shape": "box", "ring_radius": 0.5}]})",
+         "$.emitters[0].ring_radius: unknown key"},
+        {R"({"emitters": [{"type": "tracer", "velocity_spread": [0, -1, 0]}]})",
+         "$.emitters[0].velocity_spread[1]: a spread must be >= 0"},
         {R"({"emitters": [{"type": "tracer", "duty": 0}]})", "$.emitters[0].duty: must be > 0"},
         {R"({"emitters": [{"type": "vorton", "radius": 0}]})", "$.emitters[0].radius: value 0 out of range"},
-        {R"({"emitters": [{"type": "vorton", "fuel": 0.9, "fuel_spread": 0.2}]})", "$.emitters[0].fuel_spread: fuel +- fuel_spread"},
-        {R"({"emitters": [{"type": "vorton", "fuel": 0.7, "flame": 0.4}]})", "$.emitters[0].flame_spread: flame - flame_spread"},
+        {R"({"emitters": [{"type": "vorton", "fuel": 0.9, "fuel_spread": 0.2}]})",
+         "$.emitters[0].fuel_spread: fuel +- fuel_spread"},
+        {R"({"emitters": [{"type": "vorton", "fuel": 0.7, "flame": 0.4}]})",
+         "$.emitters[0].flame_spread: flame - flame_spread"},
         {R"({"emitters": [{"type": "vorton", "temperature": 100, "temperature_spread": 100}]})",
          "$.emitters[0].temperature_spread: must be < temperature"},
-        {R"({"emitters": [{"type": "vorton", "vorticity": [1, "x", 0]}]})", "$.emitters[0].vorticity[1]: expected a finite number"},
+        {R"({"emitters": [{"type": "vorton", "vorticity": [1, "x", 0]}]})",
+         "$.emitters[0].vorticity[1]: expected a finite number"},
         {R"({"vortons": [{"type": "gaussian-blob", "density": 0.2, "temperature": 10}]})",
          "$.vortons[0].density: give temperature or density"},
-        {R"({"vortons": [{"type": "gaussian-blob", "density": -1}]})", "$.vortons[0].density: value -1 out of range"},
+        {R"({"vortons": [{"type": "gaussian-blob", "density": -1}]})",
+         "$.vortons[0].density: value -1 out of range"},
         {R"({"vortons": [{"type": "sheet", "normal": [0, 0, 1], "velocity_jump": [0, 0, 2]}]})",
          "$.vortons[0].velocity_jump: must have a non-zero component"},
-        {R"({"vortons": [{"type": "sheet", "thickness": 0}]})", "$.vortons[0].thickness: value 0 out of range"},
+        {R"({"vortons": [{"type": "sheet", "thickness": 0}]})",
+         "$.vortons[0].thickness: value 0 out of range"},
         {R"({"vortons": [{"type": "tube", "axis": [0, 0, 0]}]})", "$.vortons[0].axis: must be non-zero"},
         {R"({"vortons": [{"type": "tube", "profile": "hollow"}]})", "$.vortons[0].profile: unknown profile"},
         {R"({"vortons": [{"type": "tube", "count": 0}]})", "$.vortons[0].count: value 0 out of range"},
@@ -181,7 +196,8 @@ TEST(Scenes, BadEmitterInputNamesTheJsonPath) {
 
 TEST(Scenes, CliRunsAnEmitterScene) {
     const std::string stats = "/tmp/vorton_test_scenes_" + std::to_string(::getpid()) + ".jsonl";
-    const test::CliResult r = test::RunCli("--scene candle --steps 6 --no-render --quiet --hash --stats " + stats);
+    const test::CliResult r =
+        test::RunCli("--scene candle --steps 6 --no-render --quiet --hash --stats " + stats);
     if (r.exitCode == -1) GTEST_SKIP() << "vorton-demo not built";
     ASSERT_EQ(r.exitCode, 0) << r.err;
     std::ifstream f(stats);
@@ -207,7 +223,8 @@ TEST(Scenes, CliRunsAnEmitterScene) {
                  "vortons": [{"type": "ring", "count": 200}],
                  "emitters": [{"type": "tracer", "rate": 100}]})";
     }
-    const test::CliResult c = test::RunCli("--scene " + scene + " --steps 3 --no-render --quiet --stats " + stats);
+    const test::CliResult c =
+        test::RunCli("--scene " + scene + " --steps 3 --no-render --quiet --stats " + stats);
     std::remove(scene.c_str());
     ASSERT_EQ(c.exitCode, 0) << c.err;  // capacity is not an error
     std::ifstream g(stats);
