@@ -237,6 +237,12 @@ void CompactVortons(Simulation::Impl& s, const std::vector<std::uint8_t>& dead) 
     CompactVector(s.flame, dead);
     CompactVector(s.vortonAge, dead);
     CompactVector(s.vortonLifetime, dead);
+    // The heat PSE's per-vorton rounding residual follows the ids too (empty = restart from zero).
+    std::vector<float>& residual = s.physics.heatResidual;
+    if (residual.size() == dead.size())
+        CompactVector(residual, dead);
+    else
+        residual.clear();
 }
 
 // Every per-tracer array. The tracer scalars are not moved: SampleTracerScalars, which runs right after
@@ -299,6 +305,11 @@ void EmitVortons(Simulation::Impl& s, const EmitterState& em, std::size_t count,
     s.vortonAge.resize(n);
     s.vortonLifetime.resize(n);
     if (set.heat) s.temperature.resize(n);
+    std::vector<float>& residual = s.physics.heatResidual;
+    if (!residual.empty() && residual.size() == base)
+        residual.resize(n, 0.0f);  // a new vorton has no rounding residual yet
+    else
+        residual.clear();
     if (set.combustion) {
         s.fuel.resize(n);
         s.flame.resize(n);
