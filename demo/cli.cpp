@@ -85,7 +85,7 @@ const std::set<std::string> kValueFlags = {
     "--scene",      "--steps",  "--dt",     "--threads",     "--velocity",    "--mollify", "--vortons",
     "--tracers",    "--viscosity", "--integrator", "--stats", "--theta",      "--leaf",    "--poisson-bc",
     "--regrid",     "--diffusivity", "--gravity", "--buoyancy", "--frames",   "--every",   "--size",
-    "--pathlines",  "--camera", "--compare"};
+    "--pathlines",  "--camera", "--compare", "--substeps", "--restore"};
 
 }  // namespace
 
@@ -98,6 +98,10 @@ const char* UsageText() {
            "  --regrid none|pic  --integrator euler|midpoint  --viscosity NU  --diffusivity KAPPA\n"
            "  --gravity X,Y,Z  --buoyancy GAIN\n"
            "  --stats FILE.jsonl  --hash  --no-render  --quiet\n"
+           "  --substeps auto|off|N   adaptive sub-stepping (default auto: on, cap from the scene; N: cap)\n"
+           "  --save-every K DIR      write DIR/snapshot_<step>.vsnap every K steps\n"
+           "  --restore FILE          continue from a snapshot (same scene and flags): --steps more steps,\n"
+           "                          numbered from the snapshot's step\n"
            "  --frames DIR  --every K  --size WxH  --pathlines N  --camera orbit|fixed\n"
            "      frames go to DIR/frame_00000.png (initial state, then every K-th step; default\n"
            "      DIR frames, K 1, or steps/150 rounded up for long runs; size 640x480; N 256 vortons\n"
@@ -128,6 +132,14 @@ Status ParseOptions(int argc, char** argv, Options* o) {
             o->noRender = true;
         } else if (flag == "--quiet") {
             o->quiet = true;
+        } else if (flag == "--save-every") {
+            // Two values: the period and the directory.
+            if (i + 2 >= argc) return Status::Invalid(flag + ": expected K DIR");
+            const std::string k = argv[++i], dir = argv[++i];
+            if (!(st = ParseIntIn(flag, k, 1, 100000000, &n)).ok()) return st;
+            if (dir.empty()) return Bad(flag, k + " \"\"", "expected a directory");
+            o->saveEvery = int(n);
+            o->saveDir = dir;
         } else if (!kValueFlags.count(flag)) {
             return Status::Invalid(flag + ": unknown option (see --help)");
         } else if (!(st = value(&v)).ok()) {
@@ -188,6 +200,17 @@ Status ParseOptions(int argc, char** argv, Options* o) {
         } else if (flag == "--buoyancy") {
             if (!(st = ParseFloatIn(flag, v, -1e6f, 1e6f, false, &f)).ok()) return st;
             o->buoyancy = f;
+        } else if (flag == "--substeps") {
+            if (v == "off") {
+                o->substepsOff = true;
+            } else if (v != "auto") {
+                if (!ToLong(v, &n)) return Bad(flag, v, "expected auto, off or a sub-step cap in [1, 1024]");
+                if (!(st = ParseIntIn(flag, v, 1, 1024, &n)).ok()) return st;
+                o->maxSubsteps = int(n);
+            }
+        } else if (flag == "--restore") {
+            if (v.empty()) return Bad(flag, "\"\"", "expected a snapshot file");
+            o->restorePath = v;
         } else if (flag == "--stats") {
             o->statsPath = v;
         } else if (flag == "--frames") {
@@ -217,6 +240,8 @@ Status ParseOptions(int argc, char** argv, Options* o) {
             return Status::Invalid(flag + ": unknown option (see --help)");
         }
     }
+    if (!o->compare.empty() && (o->saveEvery > 0 || !o->restorePath.empty()))
+        return Status::Invalid("--compare " + o->compare + ": cannot be combined with --save-every or --restore");
     return {};
 }
 
@@ -274,6 +299,9 @@ Status ApplyOptions(const Options& o, io::Scene* scene) {
         s.heat = true;
         s.buoyancyGain = *o.buoyancy;
     }
+    // The demo sub-steps adaptively unless told not to (the library default is off).
+    s.adaptiveSubsteps = !o.substepsOff;
+    if (o.maxSubsteps) s.maxSubsteps = *o.maxSubsteps;
     return Validate(s);
 }
 

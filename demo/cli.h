@@ -28,6 +28,13 @@ struct Options {
     std::optional<float> diffusivity;
     std::optional<Vec3> gravity;
     std::optional<float> buoyancy;
+    /// --substeps auto|off|N: adaptive sub-stepping, on by default in the demo ("auto": cap from the scene,
+    /// N: cap N sub-steps per step; docs/robustness.md).
+    bool substepsOff = false;
+    std::optional<int> maxSubsteps;
+    int saveEvery = 0;        ///< --save-every K DIR: a snapshot every K steps (0 = none).
+    std::string saveDir;      ///< DIR of --save-every: DIR/snapshot_<step>.vsnap.
+    std::string restorePath;  ///< --restore FILE: continue from a snapshot (same scene and flags).
     std::string statsPath;
     bool hash = false;
     bool noRender = false;

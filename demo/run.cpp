@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cinttypes>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <unistd.h>
 
@@ -38,6 +39,30 @@ std::string MethodCaption(const Settings& s) {
 
 std::string DirLabel(const std::string& dir) { return !dir.empty() && dir.back() == '/' ? dir : dir + "/"; }
 
+namespace {
+
+std::string SnapshotPath(const std::string& dir, std::uint64_t step) {
+    char name[48];
+    std::snprintf(name, sizeof name, "snapshot_%06" PRIu64 ".vsnap", step);
+    return DirLabel(dir) + name;
+}
+
+Status PrepareSnapshotDir(const std::string& dir) {
+    // Created (with its parents) and probed before the first step, so a bad directory fails fast.
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (!std::filesystem::is_directory(dir, ec)) return Status::Invalid("--save-every: " + dir + ": not a directory");
+    const std::string probe = DirLabel(dir) + ".vorton-probe-" + std::to_string(long(getpid()));
+    std::ofstream f(probe, std::ios::binary);
+    const bool ok = f && (f << "x") && f.flush();
+    f.close();
+    std::remove(probe.c_str());
+    if (!ok) return Status::Invalid("--save-every: " + dir + ": not writable");
+    return {};
+}
+
+}  // namespace
+
 Status PrepareScene(const Options& o, io::Scene* scene) {
     Status st = io::LoadScene(o.scene.empty() ? DefaultScene() : o.scene, scene);
     if (!st.ok()) return st;
@@ -56,6 +81,23 @@ int Run(const Options& o) {
     if (!sim) {
         std::fprintf(stderr, "vorton-demo: %s\n", st.message.c_str());
         return 2;
+    }
+    // --restore: the snapshot replaces the scene's initial state; --steps more steps follow, numbered from
+    // the snapshot's step. --save-every: the directory is ready before the first step.
+    if (!o.restorePath.empty()) {
+        st = RestoreSnapshotFile(sim.get(), o.restorePath);
+        if (!st.ok()) {
+            std::fprintf(stderr, "vorton-demo: --restore %s\n", st.message.c_str());
+            return 2;
+        }
+    }
+    const std::uint64_t firstStep = sim->StepIndex();
+    if (o.saveEvery > 0) {
+        st = PrepareSnapshotDir(o.saveDir);
+        if (!st.ok()) {
+            std::fprintf(stderr, "vorton-demo: %s\n", st.message.c_str());
+            return 2;
+        }
     }
     std::ofstream stats;
     if (!o.statsPath.empty()) {
@@ -103,14 +145,23 @@ int Run(const Options& o) {
             std::fprintf(stderr, "vorton-demo: %s\n", ss.status.message.c_str());
             return 3;
         }
+        const std::uint64_t step = firstStep + std::uint64_t(k) + 1;  // == sim->StepIndex()
         if (!ss.ok()) {
             progress.Finish();
-            std::fprintf(stderr, "vorton-demo: step %d: %s\n", k + 1, ss.status.message.c_str());
+            std::fprintf(stderr, "vorton-demo: step %" PRIu64 ": %s\n", step, ss.status.message.c_str());
             return 2;
         }
         if (stats.is_open()) stats << StatsLine(*sim, ss, ms) << "\n";
+        if (o.saveEvery > 0 && step % std::uint64_t(o.saveEvery) == 0) {
+            st = SaveSnapshotFile(*sim, SnapshotPath(o.saveDir, step));
+            if (!st.ok()) {
+                progress.Finish();
+                std::fprintf(stderr, "vorton-demo: --save-every: %s\n", st.message.c_str());
+                return 2;
+            }
+        }
         if (recorder) {
-            st = recorder->AfterStep(*sim, k + 1, frames);
+            st = recorder->AfterStep(*sim, int(step), frames);
             if (!st.ok()) {
                 progress.Finish();
                 std::fprintf(stderr, "vorton-demo: %s\n", st.message.c_str());

@@ -175,10 +175,15 @@ void ParseSimulation(const json& j, Scene* scene) {
     }
     if (const json* c = o.Get("combustion")) ParseCombustion(*c, "$.simulation.combustion", &s);
     s.threads = int(o.Int("threads", s.threads, 0, 256));
-    s.maxVortons = std::uint32_t(o.Int("max_vortons", s.maxVortons, 0, 4000000000L));
-    s.maxTracers = std::uint32_t(o.Int("max_tracers", s.maxTracers, 0, 4000000000L));
+    s.maxVortons = std::uint32_t(o.Int("max_vortons", s.maxVortons, 0, 1L << 30));
+    s.maxTracers = std::uint32_t(o.Int("max_tracers", s.maxTracers, 0, 1L << 30));
     s.trackJerk = o.Bool("track_jerk", s.trackJerk);
     s.tracerVolume = float(o.Number("tracer_volume", s.tracerVolume, 0, kBig));
+    // Adaptive sub-stepping (docs/robustness.md); vorton-demo turns it on unless --substeps off.
+    s.adaptiveSubsteps = o.Bool("adaptive_substeps", s.adaptiveSubsteps);
+    s.substepCfl = float(o.Number("substep_cfl", s.substepCfl, 1e-6, 1e6));
+    s.substepGradient = float(o.Number("substep_gradient", s.substepGradient, 1e-6, 1e6));
+    s.maxSubsteps = int(o.Int("max_substeps", s.maxSubsteps, 1, 1024));
 }
 
 VortonDistribution ParseVortonDist(const json& j, const std::string& path, float ambientT, float ambientDensity) {

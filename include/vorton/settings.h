@@ -103,10 +103,12 @@ struct Settings {
     /// capped at maxSubsteps (h = smallest grid cell edge; u and grad u from the step's first velocity
     /// evaluation, so the decision depends only on the state). Off in the library, on in vorton-demo.
     bool adaptiveSubsteps = false;
-    /// CFL limit: how many grid cells a vorton (or body surface) may cross per sub-step. Typical 1.
-    float substepCfl = 1.0f;
-    /// Gradient limit on |grad u| dt (dimensionless, Frobenius norm of the velocity Jacobian). Typical 0.5.
-    float substepGradient = 0.5f;
+    /// CFL limit: grid cells a vorton (or a body surface) may cross per sub-step. Typical 2 (the reference
+    /// scenes at dt = 1/30 stay un-split: ring 1.35, leapfrog 1.6; a ball at 9 m/s splits into 4).
+    float substepCfl = 2.0f;
+    /// Gradient limit on |grad u| dt (dimensionless, Frobenius norm of the velocity Jacobian). Typical 1:
+    /// the explicit stretching update omega (1 + lambda dt) stays monotone for every eigenvalue lambda.
+    float substepGradient = 1.0f;
     /// Cap on sub-steps per step, in [1, 1024]; beyond it the step runs with maxSubsteps. Typical 16.
     int maxSubsteps = 16;
 

@@ -145,6 +145,17 @@ public:
 
     /// 64-bit FNV-1a hash over the raw bytes of the whole state in id order.
     std::uint64_t StateHash() const;
+
+    /// Saves the complete state (everything that influences future steps: vortons and their channels,
+    /// tracers with ages and scalars, bodies, emitters with carry-over and counters, step, time, jerk
+    /// history) as a versioned binary snapshot into *out (replaced; vorton/snapshot.h, docs/robustness.md).
+    /// NonFinite when a failed step left the state non-finite.
+    Status SaveSnapshot(std::vector<std::uint8_t>* out) const;
+    /// Replaces the whole state by a snapshot saved from a simulation with the same settings (the thread
+    /// count may differ); stepping on is bit-identical to the uninterrupted run. All or nothing: a truncated,
+    /// corrupted, foreign-version or incompatible snapshot returns InvalidArgument naming the problem (for
+    /// settings: the field and both values) and leaves the simulation unchanged.
+    Status RestoreSnapshot(const std::uint8_t* data, std::size_t size);
     Diagnostics ComputeDiagnostics() const;
     const PhaseTimes& LastPhaseTimes() const;
 

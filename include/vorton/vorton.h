@@ -8,5 +8,6 @@
 #include "vorton/math.h"
 #include "vorton/settings.h"
 #include "vorton/simulation.h"
+#include "vorton/snapshot.h"
 #include "vorton/span.h"
 #include "vorton/status.h"

@@ -6,12 +6,17 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <new>
+#include <string>
+#include <vector>
 
 #include "bodies/bodies.h"
 #include "core/diagnostics.h"
+#include "core/finite.h"
 #include "core/fp_env.h"
 #include "core/parallel.h"
 #include "core/simulation_impl.h"
+#include "core/substeps.h"
 #include "core/timer.h"
 #include "particles/advect.h"
 #include "physics/baroclinic.h"
@@ -31,28 +36,46 @@ std::string Num(double v) {
     return b;
 }
 
-constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
-
-// A stage's output is checked before the next stage runs, so a NaN is reported where it appears.
-Status CheckFinite(const Simulation::Impl& sim, const char* stage) {
-    struct Item {
-        const char* name;
-        std::size_t index;
-    };
-    const Item items[] = {{"vorton position", detail::FirstNonFinite(sim.pos)},
-                          {"vorton vorticity", detail::FirstNonFinite(sim.vort)},
-                          {"vorton velocity", detail::FirstNonFinite(sim.vel)},
-                          {"vorton temperature", detail::FirstNonFinite(sim.temperature)},
-                          {"vorton fuel", detail::FirstNonFinite(sim.fuel)},
-                          {"vorton flame", detail::FirstNonFinite(sim.flame)},
-                          {"tracer position", detail::FirstNonFinite(sim.tracerPos)},
-                          {"tracer velocity", detail::FirstNonFinite(sim.tracerVel)}};
-    for (const Item& it : items)
-        if (it.index != kNone)
-            return {StatusCode::NonFinite, "non-finite " + std::string(it.name) + " #" + std::to_string(it.index) +
-                                               " at step " + std::to_string(sim.step + 1) + " after stage '" + stage + "'"};
-    return {};
+// NonFinite naming the item, the step (and sub-step when split) and the stage, or Ok.
+Status CheckFinite(const Simulation::Impl& sim, unsigned groups, const char* stage, int sub, int subs) {
+    const std::string item = detail::FirstNonFiniteItem(sim, groups);
+    if (item.empty()) return {};
+    std::string where = " at step " + std::to_string(sim.step + 1);
+    if (subs > 1) where += " (sub-step " + std::to_string(sub + 1) + " of " + std::to_string(subs) + ")";
+    return {StatusCode::NonFinite, "non-finite " + item + where + " after stage '" + stage + "'"};
 }
+
+// A fixed capacity is reserved up front, so no per-particle array (nor a span over it) moves during a
+// step: push_back and resize below the capacity never reallocate.
+void ReserveCapacity(Simulation::Impl& s) {
+    const Settings& set = s.settings;
+    const bool midpoint = set.integrator == Integrator::Midpoint;
+    if (const std::size_t n = set.maxVortons) {
+        for (detail::Vec3Array* a : {&s.pos, &s.vort, &s.vel, &s.hist[0], &s.hist[1], &s.hist[2]}) a->reserve(n);
+        for (std::vector<float>* a : {&s.radius, &s.vortonAge, &s.vortonLifetime}) a->reserve(n);
+        if (set.heat) {
+            s.temperature.reserve(n);
+            s.physics.heatResidual.reserve(n);
+        }
+        if (set.combustion) {
+            s.fuel.reserve(n);
+            s.flame.reserve(n);
+        }
+        if (midpoint) s.midPos.reserve(n);
+    }
+    if (const std::size_t m = set.maxTracers) {
+        s.tracerPos.reserve(m);
+        s.tracerVel.reserve(m);
+        for (std::vector<float>* a : {&s.tracerAge, &s.tracerLifetime}) a->reserve(m);
+        if (set.heat) s.tracerTemperature.reserve(m);
+        if (set.combustion)
+            for (std::vector<float>* a : {&s.tracerFuel, &s.tracerFlame, &s.tracerSmoke}) a->reserve(m);
+        if (midpoint) s.midTracerPos.reserve(m);
+    }
+}
+
+// Particle indices are 32-bit (outlier lists, partitions): the most particles of one kind that can exist.
+constexpr std::size_t kMaxParticles = std::size_t(1) << 30;
 
 }  // namespace
 
@@ -72,6 +95,14 @@ std::unique_ptr<Simulation> Simulation::Create(const Settings& settings, Status*
     if (!st.ok()) return nullptr;
     auto impl = std::make_unique<Impl>();
     impl->settings = settings;
+    try {
+        ReserveCapacity(*impl);
+    } catch (const std::bad_alloc&) {
+        st = Status::Invalid("settings.maxVortons = " + std::to_string(settings.maxVortons) + ", maxTracers = " +
+                             std::to_string(settings.maxTracers) + ": cannot reserve memory for the fixed capacity");
+        if (status) *status = st;
+        return nullptr;
+    }
     if (hostArena) {
         impl->arena = hostArena;
     } else {
@@ -88,6 +119,7 @@ std::unique_ptr<Simulation> Simulation::Create(const Settings& settings, Status*
 Status Simulation::AddVortons(const VortonDesc* v, std::size_t count) {
     Impl& s = *mImpl;
     // Validate everything first: a rejected call leaves the simulation unchanged.
+    if (!v && count > 0) return Status::Invalid("vortons: null pointer with count " + std::to_string(count));
     for (std::size_t i = 0; i < count; ++i) {
         const std::string at = "vortons[" + std::to_string(i) + "].";
         if (!IsFinite(v[i].position)) return Status::Invalid(at + "position is not finite");
@@ -103,6 +135,8 @@ Status Simulation::AddVortons(const VortonDesc* v, std::size_t count) {
     if (s.settings.maxVortons && s.pos.size() + count > s.settings.maxVortons)
         return {StatusCode::CapacityReached, "vortons: " + std::to_string(s.pos.size() + count) +
                                                  " exceed settings.maxVortons = " + std::to_string(s.settings.maxVortons)};
+    if (count > kMaxParticles - s.pos.size())
+        return {StatusCode::CapacityReached, "vortons: count " + std::to_string(count) + " exceeds the limit of 2^30 vortons"};
     for (std::size_t i = 0; i < count; ++i) {
         s.pos.push_back(v[i].position);
         s.vort.push_back(v[i].vorticity);
@@ -121,11 +155,14 @@ Status Simulation::AddVortons(const VortonDesc* v, std::size_t count) {
 
 Status Simulation::AddTracers(const Vec3* p, std::size_t count) {
     Impl& s = *mImpl;
+    if (!p && count > 0) return Status::Invalid("tracers: null pointer with count " + std::to_string(count));
     for (std::size_t i = 0; i < count; ++i)
         if (!IsFinite(p[i])) return Status::Invalid("tracers[" + std::to_string(i) + "].position is not finite");
     if (s.settings.maxTracers && s.tracerPos.size() + count > s.settings.maxTracers)
         return {StatusCode::CapacityReached, "tracers: " + std::to_string(s.tracerPos.size() + count) +
                                                  " exceed settings.maxTracers = " + std::to_string(s.settings.maxTracers)};
+    if (count > kMaxParticles - s.tracerPos.size())
+        return {StatusCode::CapacityReached, "tracers: count " + std::to_string(count) + " exceeds the limit of 2^30 tracers"};
     for (std::size_t i = 0; i < count; ++i) s.tracerPos.push_back(p[i]);
     s.tracerVel.resize(s.tracerPos.size());
     detail::AppendAges(s, 0, count);
@@ -140,41 +177,75 @@ StepStatus Simulation::Step(float dt) {
         result.status = Status::Invalid("dt = " + Num(dt) + ": must be finite and > 0");
         return result;
     }
+    // A failed step left non-finite values in the state: refuse to compute with them (no stage ever sees a
+    // NaN input) until RestoreSnapshot replaces the state.
+    if (!s.failed.ok()) {
+        result.status = {StatusCode::NonFinite, "the state is non-finite since an earlier step (" + s.failed.message +
+                                                    "); restore a snapshot to continue"};
+        return result;
+    }
     s.times = PhaseTimes{};
     detail::ScopedFpEnv fpEnv;  // the calling thread computes under the same environment as the workers
     s.arena->execute([&] {
-        auto stage = [&](const char* name) {
-            if (result.ok()) result.status = CheckFinite(s, name);
+        const Settings& set = s.settings;
+        int sub = 0, subs = 1;
+        auto stage = [&](const char* name, unsigned groups) {
+            if (result.ok()) result.status = CheckFinite(s, groups, name, sub, subs);
             return result.ok();
         };
-        // 1-2. Grid, mollification and velocity from vorticity at vortons, nodes and tracers.
-        detail::EvaluateVelocity(s, s.pos, &s.tracerPos, &s.vel, &s.tracerVel);
-        if (!stage("velocity")) return;
         // 3-5. Physics stages in pipeline order (src/physics). A disabled stage is skipped entirely: no
         // time, no buffers (pay for what you use).
-        const Settings& set = s.settings;
         auto physics = [&](bool enabled, int phase, const char* name, auto&& run) {
             if (!enabled) return true;
             detail::PhaseTimer timer;
             run();
             s.times.ms[phase] += timer.Lap();
-            return stage(name);
+            return stage(name, detail::kCheckStrength);
         };
-        if (!physics(set.stretching, kPhaseStretching, "stretching", [&] { detail::Stretch(s, dt); })) return;
-        if (!physics(set.buoyancy && set.buoyancyGain != 0.0f, kPhaseBaroclinic, "baroclinic",
-                     [&] { detail::Baroclinic(s, dt); }))
-            return;
-        if (!physics(set.combustion, kPhaseCombustion, "combustion", [&] { detail::Combust(s, dt); })) return;
-        const bool pse = set.viscosity > 0.0f;
-        if (!physics(pse, kPhasePse, "pse", [&] { detail::DiffuseVorticity(s, dt); })) return;
-        if (!physics(set.heat && set.diffusivity > 0.0f, kPhaseHeat, "heat", [&] { detail::DiffuseHeat(s, dt, pse); }))
-            return;
-        // 6. Advection of vortons and tracers.
-        detail::Advect(s, dt);
-        if (!stage("advection")) return;
-        // 7. Fluid-body interaction, then body update (src/bodies; timed as kPhaseBodies inside).
-        if (result.ok()) result.status = detail::StepBodies(s, dt);
-        if (!stage("bodies")) return;
+        // 1-2. Grid, mollification and velocity from vorticity at vortons, nodes and tracers.
+        detail::EvaluateVelocity(s, s.pos, &s.tracerPos, &s.vel, &s.tracerVel);
+        if (!stage("velocity", detail::kCheckMotion | detail::kCheckTracers)) return;
+        // Adaptive sub-stepping (core/substeps.h): stages 1-7 run subs times with dt / subs; the first
+        // sub-step reuses the evaluation above. Jerk, emission and tracer scalars run once per step with dt.
+        if (set.adaptiveSubsteps) subs = detail::EstimateSubsteps(s, dt).substeps;
+        result.substeps = subs;
+        const float h = subs == 1 ? dt : dt / float(subs);
+        std::vector<BodyImpulse> impulses;  // summed over sub-steps (only when split)
+        if (subs > 1) impulses.resize(s.bodies.size());
+        for (sub = 0; sub < subs; ++sub) {
+            if (sub > 0) {
+                detail::EvaluateVelocity(s, s.pos, &s.tracerPos, &s.vel, &s.tracerVel);
+                if (!stage("velocity", detail::kCheckMotion | detail::kCheckTracers)) return;
+            }
+            if (!physics(set.stretching, kPhaseStretching, "stretching", [&] { detail::Stretch(s, h); })) return;
+            if (!physics(set.buoyancy && set.buoyancyGain != 0.0f, kPhaseBaroclinic, "baroclinic",
+                         [&] { detail::Baroclinic(s, h); }))
+                return;
+            if (!physics(set.combustion, kPhaseCombustion, "combustion", [&] { detail::Combust(s, h); })) return;
+            const bool pse = set.viscosity > 0.0f;
+            if (!physics(pse, kPhasePse, "pse", [&] { detail::DiffuseVorticity(s, h); })) return;
+            if (!physics(set.heat && set.diffusivity > 0.0f, kPhaseHeat, "heat", [&] { detail::DiffuseHeat(s, h, pse); }))
+                return;
+            // 6. Advection of vortons and tracers.
+            detail::Advect(s, h);
+            if (!stage("advection", detail::kCheckMotion | detail::kCheckTracers)) return;
+            // 7. Fluid-body interaction, then body update (src/bodies; timed as kPhaseBodies inside).
+            if (s.bodies.empty()) continue;
+            result.status = detail::StepBodies(s, h);
+            if (!stage("bodies", detail::kCheckAll & ~(detail::kCheckAges | detail::kCheckScalars))) return;
+            for (std::size_t b = 0; b < impulses.size(); ++b) {
+                const BodyImpulse& i = s.bodies[b].impulse;
+                BodyImpulse& acc = impulses[b];
+                acc.linear = acc.linear + i.linear;
+                acc.angular = acc.angular + i.angular;
+                acc.linearFromVortons = acc.linearFromVortons + i.linearFromVortons;
+                acc.angularFromVortons = acc.angularFromVortons + i.angularFromVortons;
+                acc.heat += i.heat;
+                acc.vortonContacts += i.vortonContacts;
+                acc.tracerContacts += i.tracerContacts;
+            }
+        }
+        for (std::size_t b = 0; b < impulses.size(); ++b) s.bodies[b].impulse = impulses[b];
         // Jerk metric from the new positions (SPEC §8).
         detail::UpdateJerk(s, dt);
         // 8. Emit and kill particles (particles/emitters.h), then sample the tracer scalars for rendering.
@@ -182,8 +253,9 @@ StepStatus Simulation::Step(float dt) {
         detail::EmitAndKill(s, dt, &result.capacityReached);
         detail::SampleTracerScalars(s);
         s.times.ms[kPhaseEmit] += emitTimer.Lap();
-        if (!stage("emit")) return;
+        if (!stage("emit", detail::kCheckAll)) return;
     });
+    if (result.status.code == StatusCode::NonFinite) s.failed = result.status;
     s.step += 1;
     s.time += dt;
     return result;

@@ -100,6 +100,10 @@ struct Simulation::Impl {
 
     std::uint64_t step = 0;
     double time = 0.0;
+    /// NonFinite status of the step that left non-finite values in the state (Ok while the state is finite);
+    /// Step refuses to run until RestoreSnapshot replaces the state (src/core/snapshot.cpp). Every field
+    /// that influences future steps must also be saved by the snapshot (src/core/snapshot.cpp).
+    Status failed;
 
     VelocityContext velocity;
     detail::Vec3Array midPos, midTracerPos, vel0, tracerVel0;  ///< Midpoint integrator scratch.
