@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Stage 7 of the step (SPEC §2, §7): fluid-body interaction, then body update. One sub-stage per file:
 //   body_dynamics.cpp    buoyancy F = g (m - rho_bar V), semi-implicit Euler pose advance, impulse update
-//   body_flow.cpp        the flow induced by the body's own rotation (the spin term)
+//   body_flow.cpp        the flow the body induces by its motion (displacement dipole, rotation)
 //   vorton_boundary.cpp  no-through / no-slip boundary condition on vortons, angular impulse to the body
 //   tracer_collision.cpp tracers projected to the surface, momentum change to the body
 //   body_heat.cpp        conduction between body and touching vortons
@@ -35,23 +35,23 @@ BodyExchange Combine(const BodyExchange& a, const BodyExchange& b);
 Status StepBodies(Simulation::Impl& sim, float dt);
 
 // --- Sub-stages (exposed for the unit tests) ---------------------------------------------------------------
-/// Mean fluid density through the body (kg/m^3): the density grid of the baroclinic stage when it was built
-/// this step, else rho' = rho0 (T0/T - 1) of the vortons smoothed with a tent kernel of one grid cell,
-/// sampled at the centre and at six (sphere) or eight (box) interior points; rho0 without heat.
+/// Density of the fluid the body displaces (kg/m^3): rho' = rho0 (T0/T - 1) of the vortons spread with the
+/// tent kernel of one grid cell (the density grid's construction), sampled one cell beyond the surface on
+/// both sides of every axis; rho0 without heat.
 double SampleBodyDensity(const Simulation::Impl& sim, const BodyDesc& body);
 /// Dynamic: v += dt g (m - rho_bar V) / m, then x += v dt, q integrated with Omega. Kinematic: x += v dt.
 void AdvanceBody(const Simulation::Impl& sim, BodyDesc* body, float dt);
 /// Biot-Savart strength (V_b / 4 pi) 2 Omega spin of the body's own solid-rotation vorticity (m^3/s).
 Vec3 BodySpinStrength(const BodyDesc& body);
-/// The flow of the body's own rotation at x (m/s).
-Vec3 BodySpinVelocity(const BodyDesc& body, Vec3 x);
-/// Moves every vorton and tracer by the flow of the body's own rotation, u_B dt, and adds u_B to their
-/// velocities (operator splitting; body_flow.cpp). No-op for spin 0 or a body at rest.
-void AdvectByBodySpin(Simulation::Impl& sim, const BodyDesc& body, float dt);
+/// The flow the body induces at x by its own motion (m/s): the displacement dipole of its velocity relative
+/// to the ambient flow plus the flow of its rotation (body_flow.cpp).
+Vec3 BodyFlowVelocity(const BodyDesc& body, Vec3 ambient, Vec3 x);
+/// Moves every vorton and tracer by the body's flow, u dt, and adds u to their velocities (operator
+/// splitting). No-op for a body at rest relative to the ambient flow without spin.
+void AdvectByBodyFlow(Simulation::Impl& sim, const BodyDesc& body, float dt);
 /// Finds the vortons touching the body (distance to the surface < boundaryThickness * r) and the fluid
-/// velocity at their contact points (this step's field without their own contribution, plus the bodies'
-/// rotation flow). Must run before LinearizeVortonBoundary / ApplyVortonBoundary for this body.
-void PrepareVortonContacts(Simulation::Impl& sim, const BodyDesc& body, float dt);
+/// velocity at their contact points (this step's field plus the flow the bodies induce by their motion). Must run before LinearizeVortonBoundary / ApplyVortonBoundary for this body.
+void PrepareVortonContacts(Simulation::Impl& sim, const BodyDesc& body);
 /// Adds the linear response of the vortons' impulse on the body to its velocities (placements held fixed).
 void LinearizeVortonBoundary(const Simulation::Impl& sim, const BodyDesc& body, BodyLinearization* lin);
 /// Boundary condition on the prepared vortons, with the body's velocities in `body`. Returns the impulse

@@ -6,13 +6,19 @@
 //   semi-implicit Euler   v* = v + dt F / m,  x' = x + dt v*,  q' = q + dt/2 (0, Omega) q (renormalised),
 //                         then the fluid's impulses:  v' = v* + J / m,  Omega' = Omega + R I^-1 R^T L
 //
-// rho_bar is the mean fluid density at sample points through the body (the centre and six points at R/2
-// for a sphere, the centre and the eight points at +-h/2 for a box). The density is the density grid's
-// construction evaluated at each sample point as if it were a node: rho'_p V_p / V_cell spread with the
-// trilinear (tent) weights of one grid cell, rho' = rho0 (T0 / T - 1) (ideal gas at fixed pressure), i.e.
-//   rho(x) = rho0 + Sum_p rho'_p V_p prod_a max(0, 1 - |x_a - x_pa| / h_a) / (h_x h_y h_z),
-// which equals the local rho' on a uniform lattice of vortons and rho0 where there are none. Without the
-// heat channel the fluid is uniform and rho_bar = rho0. The gyroscopic term Omega x I Omega and the added
+// rho_bar is the density of the fluid the body displaces. The body itself holds no vortons (the boundary
+// condition keeps them out), so the density is sampled in the fluid just around it, one grid cell beyond
+// the surface on both sides of every axis (six points: the centres of the faces of a box, the poles of a
+// sphere along x, y, z); for a stratification that varies linearly across the body the mean of opposite
+// points is the value at the centre. At each point the density is the density grid's construction
+// evaluated there as if it were a node, rho' = rho0 (T0 / T - 1) (ideal gas at fixed pressure) spread with
+// the trilinear (tent) weights W of one grid cell, normalised by the local vorton volume fraction when that
+// exceeds 1 (so that the displaced fluid counts as fluid, not as a hole) and diluted where vortons are
+// sparse:
+//   rho(x) = rho0 + Sum_p rho'_p V_p W(x - x_p) / max(1, Sum_p V_p W(x - x_p)),
+//   W(s) = prod_a max(0, 1 - |s_a| / h_a) / (h_x h_y h_z).
+// It equals the local rho' on a uniform lattice of vortons and rho0 where there are none. Without the heat
+// channel the fluid is uniform and rho_bar = rho0. The gyroscopic term Omega x I Omega and the added
 // mass of the displaced fluid are not modelled (documented in docs/scene-format.md).
 #include <algorithm>
 #include <cmath>
@@ -26,29 +32,23 @@ namespace vorton::detail {
 namespace {
 
 constexpr double kFourThirdsPi = 4.18879020478639098;
-constexpr int kMaxSamples = 9;
+constexpr int kSamples = 6;
 
 struct DensitySums {
-    double rho[kMaxSamples] = {};
+    double rho[kSamples] = {};     // Sum rho'_p V_p W
+    double volume[kSamples] = {};  // Sum V_p W (local vorton volume fraction)
 };
 
-int SamplePoints(const BodyDesc& b, Vec3 (&out)[kMaxSamples]) {
-    out[0] = b.position;
-    if (b.shape == BodyShape::Sphere) {
-        const float h = 0.5f * b.radius;
-        const Vec3 axes[3] = {{h, 0, 0}, {0, h, 0}, {0, 0, h}};
-        for (int a = 0; a < 3; ++a) {
-            out[1 + 2 * a] = b.position + axes[a];
-            out[2 + 2 * a] = b.position - axes[a];
-        }
-        return 7;
+// One cell beyond the surface along +-x, +-y, +-z (the body axes for a box).
+void SamplePoints(const BodyDesc& b, float cell, Vec3 (&out)[kSamples]) {
+    for (int a = 0; a < 3; ++a) {
+        const float reach = (b.shape == BodyShape::Sphere ? b.radius : b.halfExtents[a]) + cell;
+        Vec3 e{0, 0, 0};
+        e[a] = reach;
+        const Vec3 w = b.shape == BodyShape::Sphere ? e : Rotate(b.orientation, e);
+        out[2 * a] = b.position + w;
+        out[2 * a + 1] = b.position - w;
     }
-    const Vec3 h = b.halfExtents * 0.5f;
-    for (int k = 0; k < 8; ++k) {
-        const Vec3 local{(k & 1) ? h.x : -h.x, (k & 2) ? h.y : -h.y, (k & 4) ? h.z : -h.z};
-        out[1 + k] = b.position + Rotate(b.orientation, local);
-    }
-    return 9;
 }
 
 }  // namespace
@@ -57,8 +57,6 @@ double SampleBodyDensity(const Simulation::Impl& sim, const BodyDesc& body) {
     const Settings& s = sim.settings;
     const std::size_t n = sim.pos.size();
     if (!s.heat || n == 0 || sim.temperature.size() != n) return s.ambientDensity;
-    Vec3 pts[kMaxSamples];
-    const int np = SamplePoints(body, pts);
     // Kernel widths: the cells of this step's grid; a collapsed axis (or no grid yet) uses the spacing of
     // the largest vortons, as the density grid of the baroclinic stage does.
     const float rmax = *std::max_element(sim.radius.begin(), sim.radius.end());
@@ -66,6 +64,8 @@ double SampleBodyDensity(const Simulation::Impl& sim, const BodyDesc& body) {
     const UniformGrid& g = sim.velocity.grid;
     float h[3];
     for (int a = 0; a < 3; ++a) h[a] = (!g.Collapsed(a) && g.cell[a] > 0.0f) ? g.cell[a] : spacing;
+    Vec3 pts[kSamples];
+    SamplePoints(body, std::max({h[0], h[1], h[2]}), pts);
     const double invCell = 1.0 / (double(h[0]) * h[1] * h[2]);
     const float rho0 = s.ambientDensity, t0 = s.ambientTemperature;
     const DensitySums sums = ReduceHalving<DensitySums>(
@@ -75,26 +75,31 @@ double SampleBodyDensity(const Simulation::Impl& sim, const BodyDesc& body) {
             for (std::size_t i = b; i < e; ++i) {
                 const float t = sim.temperature[i];
                 const double dev = double(rho0) * (double(t0) / t - 1.0);
-                if (dev == 0.0) continue;
                 const double r = sim.radius[i];
-                const double mass = dev * kFourThirdsPi * r * r * r * invCell;
+                const double vol = kFourThirdsPi * r * r * r * invCell;
                 const Vec3 x = sim.pos.get(i);
-                for (int k = 0; k < np; ++k) {
+                for (int k = 0; k < kSamples; ++k) {
                     double w = 1.0;
                     for (int a = 0; a < 3 && w > 0.0; ++a) w *= std::max(0.0, 1.0 - std::fabs(double(x[a]) - pts[k][a]) / h[a]);
-                    if (w > 0.0) d.rho[k] += mass * w;
+                    if (w > 0.0) {
+                        d.rho[k] += dev * vol * w;
+                        d.volume[k] += vol * w;
+                    }
                 }
             }
             return d;
         },
         [](const DensitySums& a, const DensitySums& b) {
             DensitySums r;
-            for (int k = 0; k < kMaxSamples; ++k) r.rho[k] = a.rho[k] + b.rho[k];
+            for (int k = 0; k < kSamples; ++k) {
+                r.rho[k] = a.rho[k] + b.rho[k];
+                r.volume[k] = a.volume[k] + b.volume[k];
+            }
             return r;
         });
     double mean = 0.0;
-    for (int k = 0; k < np; ++k) mean += sums.rho[k];
-    return double(rho0) + mean / np;
+    for (int k = 0; k < kSamples; ++k) mean += sums.rho[k] / std::max(1.0, sums.volume[k]);
+    return double(rho0) + mean / kSamples;
 }
 
 void AdvanceBody(const Simulation::Impl& sim, BodyDesc* b, float dt) {

@@ -1,20 +1,26 @@
 // SPDX-License-Identifier: MIT
-// The flow induced by a body's own rotation (the "spin term" of the boundary condition, SPEC §7).
+// The flow a body induces by its own motion, applied to every vorton and tracer by operator splitting
+// (after the advection of stage 6, before the boundary condition reads the velocities; SPEC §7):
 //
-// A rigid body spinning at Omega carries the vorticity of solid rotation, 2 Omega, over its volume V_b. The
-// vortons only hold the fluid's vorticity, so without this term a spinning body could only shed the
-// counter-rotating vorticity of its boundary layer, and the fluid would swirl against the spin (the
-// velocity jump across the boundary layer needs the body's vorticity on its inner side; Biot-Savart of the
-// layer alone is the field of a non-solenoidal sheet). The body's vorticity induces, by Biot-Savart,
-//
-//   u_B(x) = spin (V_b / 4 pi) 2 Omega x s / |s|^3   outside (|s| >= R_e, s = x - c),
-//   u_B(x) = spin (V_b / 4 pi) 2 Omega x s / R_e^3   inside  (solid-body-like, continuous at R_e),
-//
-// exact for a sphere (R_e = R: the field of a uniformly vortical ball; with the impulsively started
-// boundary layer it gives the viscous rotlet R^3 Omega x s / |s|^3 in the steady state), and the
-// equal-volume sphere for a box (R_e = (3 V_b / 4 pi)^(1/3); exact far field). The stage applies it by
-// operator splitting after the advection: every vorton and tracer moves by u_B dt and u_B is added to the
-// velocity it reports, before the boundary condition reads that velocity.
+// 1. Displacement (potential) flow of the body moving at U relative to the ambient flow: the dipole
+//      u_D(x) = (R_e^3 / 2) (3 (U . e) e - U) / |s|^3,   s = x - c, e = s / |s|,   |s| >= R_e,
+//    exact for a sphere in ideal flow (R_e = R; its normal velocity at the surface is U . n, so the fluid
+//    goes around the body instead of into it), the equal-volume sphere for a box (R_e = (3 V / 4 pi)^(1/3),
+//    exact far field); inside R_e its surface value along e. Without it the vortons' field does not know
+//    that the body displaces fluid: tracers pile up on the front of a moving body and are stopped again
+//    every step (a spurious drag ~ (tracer mass in contact) / dt), and the boundary layer has to supply the
+//    no-through condition too. The boundary condition then enforces the no-slip part.
+// 2. Rotation (the "spin term", weight `spin`): a rigid body spinning at Omega carries the vorticity of
+//    solid rotation, 2 Omega, over its volume V_b. The vortons only hold the fluid's vorticity, so without
+//    this term a spinning body could only shed the counter-rotating vorticity of its boundary layer and the
+//    fluid would swirl against the spin (the velocity jump across the boundary layer needs the body's
+//    vorticity on its inner side; Biot-Savart of the layer alone is the field of a non-solenoidal sheet).
+//    The body's vorticity induces, by Biot-Savart,
+//      u_B(x) = spin (V_b / 4 pi) 2 Omega x s / |s|^3   outside (|s| >= R_e),
+//      u_B(x) = spin (V_b / 4 pi) 2 Omega x s / R_e^3   inside  (solid-body-like, continuous at R_e),
+//    exact for a sphere (the field of a uniformly vortical ball; with the shed boundary layer it becomes the
+//    viscous rotlet R^3 Omega x s / |s|^3), the equal-volume sphere for a box.
+// Every particle moves by (u_D + u_B) dt and the velocity it reports gains u_D + u_B.
 #include <cmath>
 
 #include "bodies/bodies.h"
@@ -27,16 +33,45 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-void Apply(const BodyDesc& body, Vec3 strength, float re3, Vec3Array& pos, Vec3Array* vel, float dt) {
+struct FlowParams {
+    Vec3 c, strength, relative;  // centre, (V/4pi) 2 Omega spin, U - ambient
+    float re = 0.0f, re3 = 0.0f;
+    bool spin = false, displace = false;
+};
+
+FlowParams Params(const BodyDesc& body, Vec3 ambient) {
+    FlowParams p;
+    p.c = body.position;
+    p.re3 = float(3.0 * BodyVolume(body) / (4.0 * kPi));
+    p.re = std::cbrt(p.re3);
+    p.spin = body.spin > 0.0f && !(body.angularVelocity == Vec3{0, 0, 0});
+    p.strength = BodySpinStrength(body);
+    p.relative = body.velocity - ambient;
+    p.displace = !(p.relative == Vec3{0, 0, 0});
+    return p;
+}
+
+Vec3 Flow(const FlowParams& p, Vec3 x) {
+    const Vec3 s = x - p.c;
+    const float d2 = Dot(s, s);
+    const float d = std::sqrt(d2);
+    Vec3 u{0, 0, 0};
+    if (p.spin) u = Cross(p.strength, s) * (d2 * d > p.re3 ? 1.0f / (d2 * d) : 1.0f / p.re3);
+    if (p.displace && d > 0.0f) {
+        const Vec3 e = s / d;
+        const float dd = std::max(d, p.re);
+        const float k = 0.5f * p.re3 / (dd * dd * dd);
+        u += (e * (3.0f * Dot(p.relative, e)) - p.relative) * k;
+    }
+    return u;
+}
+
+void Apply(const FlowParams& p, Vec3Array& pos, Vec3Array* vel, float dt) {
     const std::size_t n = pos.size();
     const bool haveVel = vel && vel->size() == n;
-    const Vec3 c = body.position;
     ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
         for (std::size_t i = b; i < e; ++i) {
-            const Vec3 s = pos.get(i) - c;
-            const float d2 = Dot(s, s);
-            const float k = d2 * std::sqrt(d2) > re3 ? 1.0f / (d2 * std::sqrt(d2)) : 1.0f / re3;
-            const Vec3 u = Cross(strength, s) * k;
+            const Vec3 u = Flow(p, pos.get(i));
             pos.add(i, u * dt);
             if (haveVel) vel->add(i, u);
         }
@@ -50,21 +85,13 @@ Vec3 BodySpinStrength(const BodyDesc& body) {
     return body.angularVelocity * float(BodyVolume(body) / (4.0 * kPi) * 2.0 * body.spin);
 }
 
-Vec3 BodySpinVelocity(const BodyDesc& body, Vec3 x) {
-    if (!(body.spin > 0.0f)) return {};
-    const Vec3 s = x - body.position;
-    const float d2 = Dot(s, s);
-    const float re3 = float(3.0 * BodyVolume(body) / (4.0 * kPi));
-    const float k = d2 * std::sqrt(d2) > re3 ? 1.0f / (d2 * std::sqrt(d2)) : 1.0f / re3;
-    return Cross(BodySpinStrength(body), s) * k;
-}
+Vec3 BodyFlowVelocity(const BodyDesc& body, Vec3 ambient, Vec3 x) { return Flow(Params(body, ambient), x); }
 
-void AdvectByBodySpin(Simulation::Impl& sim, const BodyDesc& body, float dt) {
-    if (!(body.spin > 0.0f) || body.angularVelocity == Vec3{0, 0, 0}) return;
-    const Vec3 strength = BodySpinStrength(body);
-    const float re3 = float(3.0 * BodyVolume(body) / (4.0 * kPi));
-    Apply(body, strength, re3, sim.pos, &sim.vel, dt);
-    Apply(body, strength, re3, sim.tracerPos, &sim.tracerVel, dt);
+void AdvectByBodyFlow(Simulation::Impl& sim, const BodyDesc& body, float dt) {
+    const FlowParams p = Params(body, sim.settings.ambientVelocity);
+    if (!p.spin && !p.displace) return;
+    Apply(p, sim.pos, &sim.vel, dt);
+    Apply(p, sim.tracerPos, &sim.tracerVel, dt);
 }
 
 }  // namespace vorton::detail

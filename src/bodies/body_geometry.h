@@ -108,6 +108,13 @@ inline Vec3 SurfaceVelocity(const BodyDesc& b, Vec3 point) {
     return b.velocity + Cross(b.angularVelocity, point - b.position);
 }
 
+/// Surface area (m^2).
+inline double SurfaceArea(const BodyDesc& b) {
+    if (b.shape == BodyShape::Sphere) return 4.0 * 3.14159265358979323846 * double(b.radius) * b.radius;
+    const Vec3 h = b.halfExtents;
+    return 8.0 * (double(h.x) * h.y + double(h.y) * h.z + double(h.x) * h.z);
+}
+
 /// Principal moments of inertia in the body frame (kg m^2).
 inline Vec3 PrincipalInertia(const BodyDesc& b) {
     const float m = b.mass;

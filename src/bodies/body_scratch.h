@@ -15,6 +15,7 @@ struct BodyScratch {
     std::vector<std::uint32_t> contacts;  ///< Touching vortons in id order.
     Vec3Array contactPoint;               ///< Closest surface point per contact.
     Vec3Array contactVelocity;            ///< Fluid velocity there (without the vorton's own field).
+    float sheetShare = 1.0f;              ///< Fraction of its cross-section each contact sheds (<= 1).
     std::vector<std::uint32_t> direct;    ///< Contacts whose velocity needs direct summation.
     Vec3Array directPoint, directVelocity;
     std::vector<std::uint8_t> tracerTouching;   ///< Per tracer: inside or on the current body.

@@ -3,7 +3,7 @@
 //
 //   1. pose advance (body_dynamics.cpp): dynamic bodies by gravity and buoyancy, v* = v + dt F/m, then
 //      x += v* dt; kinematic bodies by the host's velocities; fixed bodies stay;
-//   2. the flow of the body's own rotation moves the particles (body_flow.cpp, the spin term);
+//   2. the flow the body induces by its motion (displacement dipole, rotation) moves the particles;
 //   3. contacts: vortons within the boundary band, tracers inside or on the body;
 //   4. dynamic bodies, implicit coupling: the fluid's impulse is linear in the body's velocities X,
 //      (J, L) = c + A X, so the end-of-step velocities solve (M - A) X = M X* + c with M = diag(m, I);
@@ -111,8 +111,8 @@ Status StepBodies(Simulation::Impl& sim, float dt) {
     for (BodyInfo& info : sim.bodies) {
         BodyDesc& b = info.desc;
         AdvanceBody(sim, &b, dt);
-        AdvectByBodySpin(sim, b, dt);
-        PrepareVortonContacts(sim, b, dt);
+        AdvectByBodyFlow(sim, b, dt);
+        PrepareVortonContacts(sim, b);
         PrepareTracerContacts(sim, b);
         // The velocities the surface moves with during the exchange: the body's own for kinematic and fixed
         // bodies, the implicit end-of-step velocities for dynamic ones.

@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
 // Tracer collisions (SPEC §7; article part 4, made deterministic as in part 12):
 //
-//   a tracer whose centre is inside or on a body is projected to the closest surface point (plus a
-//   clearance far below any physical length), takes the surface velocity v_s = v + Omega x (x' - c), and
-//   its momentum change dp = m_t (v_s - u) goes to the body:  J = -Sum dp,  L = -Sum (x' - c) x dp.
+//   a tracer whose centre is inside or on a body (closer than a clearance far below any physical length)
+//   is projected to the closest surface point plus that clearance, takes the surface velocity
+//   v_s = v + Omega x (x' - c), and its momentum change dp = m_t (v_s - u) goes to the body:
+//   J = -Sum dp,  L = -Sum (x' - c) x dp.
 //
 // Tracer mass m_t = rho0 * Settings::tracerVolume (the fluid volume one tracer stands for; automatic when
 // 0). The sum over tracers is the seed's deterministic reduction: recursive halving with
@@ -48,14 +49,17 @@ void PrepareTracerContacts(Simulation::Impl& sim, const BodyDesc& body) {
     bs.tracerContacts.clear();
     if (n == 0) return;
     if (sim.tracerVel.size() != n) sim.tracerVel.resize(n);
-    const float reach = BoundingRadius(body);
+    // "Touching" is closer than the clearance: a centre the float query puts just outside may lie just
+    // inside in exact arithmetic, so it is projected too (to the clearance, far below physical lengths).
+    const float clear = Clearance(body);
+    const float reach = BoundingRadius(body) + clear;
     const Vec3 c = body.position;
     bs.tracerTouching.assign(n, 0);
     ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
         for (std::size_t i = b; i < e; ++i) {
             const Vec3 rel = sim.tracerPos.get(i) - c;
             if (Dot(rel, rel) > reach * reach) continue;  // outside the bounding sphere
-            bs.tracerTouching[i] = QuerySurface(body, sim.tracerPos.get(i)).distance <= 0.0f;
+            bs.tracerTouching[i] = QuerySurface(body, sim.tracerPos.get(i)).distance < clear;
         }
     });
     for (std::size_t i = 0; i < n; ++i)

@@ -6,21 +6,28 @@
 //     x_c the closest surface point, l = max(r, its distance to the surface), d the unit vector
 //     perpendicular to the relative flow v_rel = u(x_c) - v_body(x_c) in the plane of v_rel and the normal
 //     n (on the fluid side, d . n >= 0), so that the vorton can cancel the whole relative flow at x_c;
-//   its target vorticity makes the vorton's own induced velocity at x_c equal to -v_rel:
-//     u_p(x_c) = (r^3/3) omega x (x_c - x') / l^3 = -v_rel   =>   omega_ns = 3 l^2 (d x v_rel) / r^3
-//   (the vorton's own, unmollified core, so the shed strength does not depend on the grid); the vorticity
-//   moves a fraction `gain` of the way there:  omega' = omega + gain (omega_target - omega).
+//   the vorticity that cancels the relative flow at the contact point (no-through, no-slip) is its old
+//   vorticity plus its share of the vortex sheet gamma = d x v_rel whose velocity jump removes the residual
+//   slip v_rel (measured with the old vorticity in place):
+//     omega_target = omega + a (d x v_rel) / V,   a = share V^(2/3)  (its lattice cross-section h^2, h^3 = V),
+//     share = min(1, A_body / Sum_touching V^(2/3))  (vortons crowded at the surface share its area);
+//   the temporal gain blends it with the old vorticity:  omega' = (1 - gain) omega + gain omega_target.
+//   So vorticity the flow brings to the body is kept (only the slip is corrected), and the iteration over
+//   steps converges to no slip at the contact points.
+//   Fix: the reference made every touching vorton cancel the relative flow at its contact point by itself,
+//   omega = 3 l^2 (d x v_rel) / r^3, i.e. a patch 4 pi l^2 = 4.8 h^2 per vorton: N touching vortons shed
+//   ~5 sheets (and more where they crowd). Measured with it: an added mass 25x rho0 V / 2 on a neutrally
+//   buoyant ball, far-field swirl against the spin of a spinning sphere, spin-down within a few steps.
 //
-// u(x_c) is this step's flow at the contact point without the vorton's own contribution (the reference's
-// option "c"): the node velocity interpolated there (direct summation of this step's sources where there is
-// no node velocity), minus the vorton's own mollified kernel from where it was when the field was
-// evaluated (x - u dt), plus the flow of the bodies' own rotation (body_flow.cpp). Measured at the contact
-// point, the neighbours' share of the shed layer is included, so the layer converges to the strength that
-// cancels the relative flow rather than every vorton cancelling it alone.
+// u(x_c) is this step's flow at the contact point: the node velocity interpolated there (direct summation of
+// this step's sources where there is no node velocity), plus the flow the bodies induce by their motion
+// (body_flow.cpp). Measured at the contact point, the whole shed layer's contribution is included, so the
+// layer converges to the strength that cancels the relative flow rather than every vorton cancelling it
+// alone (the reference's options "b"/"c" with the gain as damping).
 //
-// Spin term (weight `spin`): the shed vorticity also takes the body's normal vorticity 2 (Omega . n) n, the
-// wall-normal vorticity being continuous across a no-slip wall; the induced flow of the body's rotation
-// itself is body_flow.cpp.
+// Spin term (weight `spin`): the normal component of a touching vorton's vorticity relaxes (same gain) to
+// the body's normal vorticity 2 spin (Omega . n), the wall-normal vorticity being continuous across a
+// no-slip wall; the induced flow of the body's rotation itself is body_flow.cpp.
 //
 // Momentum: the fluid's linear and angular momentum (about the body centre) are rho0 I and rho0 A with
 //   I = 1/2 Sum s x alpha,   A = 1/3 Sum s x (s x alpha),   s = x - c,  alpha = omega V
@@ -89,7 +96,7 @@ bool Touching(const BodyDesc& body, float reach, Vec3 x, float r, SurfacePoint* 
 }
 
 // Fluid velocity at the contact points of the touching vortons, without each vorton's own field.
-void ContactVelocities(Simulation::Impl& sim, BodyScratch& bs, float dt) {
+void ContactVelocities(Simulation::Impl& sim, BodyScratch& bs) {
     const VelocityContext& vc = sim.velocity;
     const std::size_t m = bs.contacts.size();
     const std::size_t n = sim.pos.size();
@@ -121,20 +128,12 @@ void ContactVelocities(Simulation::Impl& sim, BodyScratch& bs, float dt) {
         for (std::size_t o = 0; o < bs.direct.size(); ++o)
             bs.contactVelocity.set(bs.direct[o], bs.directVelocity.get(o) + sim.settings.ambientVelocity);
     }
-    // Remove the vorton's own contribution (from where it was when the field was evaluated) and add the
-    // flow of every body's own rotation.
-    const bool haveVel = sim.vel.size() == n;
+    // Add the flow every body induces by its motion.
     ParallelChunks(m, 256, [&](std::size_t b, std::size_t e) {
         for (std::size_t k = b; k < e; ++k) {
-            const std::uint32_t i = bs.contacts[k];
             const Vec3 xc = bs.contactPoint.get(k);
             Vec3 u = bs.contactVelocity.get(k);
-            if (sourcesValid) {
-                const Vec3 was = sim.pos.get(i) - (haveVel ? sim.vel.get(i) : Vec3{}) * dt;
-                const Vec3 a{vc.sources.ax[i], vc.sources.ay[i], vc.sources.az[i]};
-                u -= KernelVelocity(xc, was, a, vc.sources.rho2[i], vc.sources.invRho3[i]);
-            }
-            for (const BodyInfo& other : sim.bodies) u += BodySpinVelocity(other.desc, xc);
+            for (const BodyInfo& other : sim.bodies) u += BodyFlowVelocity(other.desc, sim.settings.ambientVelocity, xc);
             bs.contactVelocity.set(k, u);
         }
     });
@@ -144,7 +143,7 @@ void ContactVelocities(Simulation::Impl& sim, BodyScratch& bs, float dt) {
 struct ContactPlan {
     SurfacePoint sp;
     Vec3 d, xn, vrel;
-    float l = 0.0f, k = 0.0f;  // distance from the contact point; k = 3 l^2 / r^3
+    float l = 0.0f, k = 0.0f;  // distance from the contact point; k = patch / V (target = k d x v_rel)
 };
 
 ContactPlan Plan(const Simulation::Impl& sim, const BodyDesc& body, float clear, std::size_t k) {
@@ -160,7 +159,8 @@ ContactPlan Plan(const Simulation::Impl& sim, const BodyDesc& body, float clear,
     // Keep the centre strictly outside (a tangent placement on a flat face lands on the surface).
     const SurfacePoint check = QuerySurface(body, p.xn);
     if (check.distance < clear) p.xn = p.xn + check.normal * (clear - check.distance);
-    p.k = 3.0f * p.l * p.l / (r * r * r);
+    // The vorton's share of the vortex sheet: patch a = share V^(2/3) (its lattice cross-section), k = a / V.
+    p.k = bs.sheetShare / std::cbrt(float(kFourThirdsPi) * r * r * r);
     return p;
 }
 
@@ -187,7 +187,7 @@ BodyLinearization CombineLin(const BodyLinearization& a, const BodyLinearization
 
 }  // namespace
 
-void PrepareVortonContacts(Simulation::Impl& sim, const BodyDesc& body, float dt) {
+void PrepareVortonContacts(Simulation::Impl& sim, const BodyDesc& body) {
     const std::size_t n = sim.pos.size();
     BodyScratch& bs = sim.bodyScratch;
     bs.contacts.clear();
@@ -205,7 +205,15 @@ void PrepareVortonContacts(Simulation::Impl& sim, const BodyDesc& body, float dt
     if (m == 0) return;
     bs.contactPoint.resize(m);
     for (std::size_t k = 0; k < m; ++k) bs.contactPoint.set(k, QuerySurface(body, sim.pos.get(bs.contacts[k])).contact);
-    ContactVelocities(sim, bs, dt);
+    ContactVelocities(sim, bs);
+    // Sheet share: the touching vortons' patches V^(2/3) cover at most the body's surface; where they
+    // over-cover it (vortons pushed together at the surface) they share it in proportion.
+    double patches = 0.0;
+    for (std::uint32_t i : bs.contacts) {
+        const double r = sim.radius[i];
+        patches += std::cbrt(kFourThirdsPi * r * r * r) * std::cbrt(kFourThirdsPi * r * r * r);
+    }
+    bs.sheetShare = float(std::min(1.0, SurfaceArea(body) / patches));
 }
 
 void LinearizeVortonBoundary(const Simulation::Impl& sim, const BodyDesc& body, BodyLinearization* lin) {
@@ -215,7 +223,8 @@ void LinearizeVortonBoundary(const Simulation::Impl& sim, const BodyDesc& body, 
     const float clear = Clearance(body);
     const Vec3 c = body.position;
     const double g = body.boundaryGain, rho0 = sim.settings.ambientDensity;
-    // alpha' - alpha = V g (k d x (u - v - Omega x a) - omega) with the placement d held fixed, so
+    // alpha' - alpha = V g (k d x (u - v - Omega x a) + n (2 spin Omega . n - omega . n)) with the
+    // placement d held fixed, so
     //   d alpha / dX = -V g k [d]x [I | -[a]x],  J = -rho0/2 Sum [s']x (alpha' - alpha),
     //   L = -rho0/3 Sum [s']x [s']x (alpha' - alpha).
     const BodyLinearization sum = ReduceHalving<BodyLinearization>(
@@ -234,9 +243,10 @@ void LinearizeVortonBoundary(const Simulation::Impl& sim, const BodyDesc& body, 
                 const Vec3 u = bs.contactVelocity.get(q);
                 const Vec3 w = sim.vort.get(i);
                 const Vec3 du = Cross(p.d, u);
+                const Vec3 wn = p.sp.normal * Dot(w, p.sp.normal);
                 // Constant part: alpha' - alpha at X = 0.
-                const double c0[3] = {vol * g * (double(p.k) * du.x - w.x), vol * g * (double(p.k) * du.y - w.y),
-                                      vol * g * (double(p.k) * du.z - w.z)};
+                const double c0[3] = {vol * g * (double(p.k) * du.x - wn.x), vol * g * (double(p.k) * du.y - wn.y),
+                                      vol * g * (double(p.k) * du.z - wn.z)};
                 // Spin term 2 spin (Omega . n) n: d alpha / dOmega += V g 2 spin n n^T.
                 const double nn[3] = {p.sp.normal.x, p.sp.normal.y, p.sp.normal.z};
                 const double fs = vol * g * 2.0 * body.spin;
@@ -299,9 +309,10 @@ BodyExchange ApplyVortonBoundary(Simulation::Impl& sim, const BodyDesc& body) {
             const ContactPlan p = Plan(sim, body, clear, q);
             const float r = sim.radius[i];
             const Vec3 w = sim.vort.get(i);
-            const Vec3 spinNormal = p.sp.normal * (2.0f * body.spin * Dot(body.angularVelocity, p.sp.normal));
-            const Vec3 target = Cross(p.d, p.vrel) * p.k + spinNormal;
-            const Vec3 wn = w + (target - w) * gain;
+            // Correction that cancels the residual slip, and the normal component relaxed to the body's.
+            const Vec3 n = p.sp.normal;
+            const Vec3 change = Cross(p.d, p.vrel) * p.k + n * (2.0f * body.spin * Dot(body.angularVelocity, n) - Dot(w, n));
+            const Vec3 wn = w + change * gain;
             sim.pos.set(i, p.xn);
             sim.vort.set(i, wn);
             // Impulse and angular impulse of the vorticity change at the new position, in double.

@@ -245,8 +245,9 @@ TEST(Bodies, VortonExchangeConservesImpulseAndAngularImpulse) {
 }
 
 // Linear and angular impulse from tracers equal minus the tracers' momentum change m_t (v' - u). In the
-// first step the flow is the same with and without the body (velocity is evaluated before stage 7 and the
-// body does not spin), so a body-free twin gives each tracer's pre-collision velocity u exactly.
+// first step the flow is the same with and without the body (velocity is evaluated before stage 7, and a
+// fixed body with spin term 0 induces no flow of its own while its surface still moves at Omega x r), so a
+// body-free twin gives each tracer's pre-collision velocity u exactly.
 TEST(Bodies, TracerExchangeIsMinusTheirMomentumChange) {
     for (BodyShape shape : {BodyShape::Sphere, BodyShape::Box}) {
         SCOPED_TRACE(ToString(shape));
@@ -261,8 +262,9 @@ TEST(Bodies, TracerExchangeIsMinusTheirMomentumChange) {
         d.halfExtents = {0.3f, 0.2f, 0.25f};
         d.orientation = detail::Normalized(Quat{0.8f, 0.3f, -0.1f, 0.4f});
         d.radius = 0.3f;
-        d.mode = BodyMode::Kinematic;
-        d.velocity = {2, -1, 0.5f};
+        d.mode = BodyMode::Fixed;
+        d.angularVelocity = {4, -2, 6};
+        d.spin = 0.0f;
         BodyHandle h;
         ASSERT_TRUE(a->AddBody(d, &h).ok());
         ASSERT_TRUE(a->Step(1.0f / 30).ok());
