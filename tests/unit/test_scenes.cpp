@@ -78,6 +78,39 @@ TEST(Scenes, EveryBuiltinSceneParsesAndRuns) {
     }
 }
 
+TEST(Scenes, IssueScenesStayBoundedOverTheirDefaultRun) {
+    // The physics of every issue-4 scene over its full default run, without the (passive) tracers to keep
+    // the test short. Measured peaks (2 threads): |u| 0.5-3.4 m/s, enstrophy 80-6740. A numerical blow-up
+    // (stretching of a distorted particle set, explicit PSE beyond its limit) passed 1e6 within a few
+    // seconds in the scene variants that were tuned away; the bounds, 3x the largest speed and 7x the
+    // largest enstrophy measured, catch that while allowing the chaotic spread between builds.
+    for (const std::string& name : kIssueScenes) {
+        SCOPED_TRACE(name);
+        io::Scene scene;
+        ASSERT_TRUE(io::LoadScene(name, &scene).ok());
+        scene.tracers.clear();
+        std::vector<EmitterDesc> vortonEmitters;
+        for (const EmitterDesc& e : scene.emitters)
+            if (e.type == EmitterType::Vorton) vortonEmitters.push_back(e);
+        scene.emitters = vortonEmitters;
+        Status cs;
+        auto sim = io::CreateSimulation(scene, -1, -1, &cs);
+        ASSERT_TRUE(sim) << cs.message;
+        double umax = 0, ens = 0;
+        for (int k = 0; k < scene.steps; ++k) {
+            const StepStatus ss = sim->Step(scene.dt);
+            ASSERT_TRUE(ss.ok()) << "step " << k + 1 << ": " << ss.status.message;
+            const Diagnostics d = sim->ComputeDiagnostics();
+            umax = std::max(umax, d.maxSpeed);
+            ens = std::max(ens, d.enstrophy);
+        }
+        std::printf("%-18s %4zu vortons after %d steps: peak |u| %.2f m/s, peak enstrophy %.0f\n",
+                    name.c_str(), sim->VortonCount(), scene.steps, umax, ens);
+        EXPECT_LT(umax, 10.0);
+        EXPECT_LT(ens, 5e4);
+    }
+}
+
 TEST(Scenes, DistributionsOfTheNewScenes) {
     // Sheet: Sum omega V = n x dU * length * width exactly (lattice of equal vortons).
     SheetDesc sh;
