@@ -163,9 +163,10 @@ TEST(DemoRender, EmitterFireAndBodyScenePixelsAreIdenticalFor1And2Threads) {
         if (t == 1) {
             const long flame = FlamePixels(img);
             std::printf("fire-lifts-ball: %ld flame-coloured pixels of %d\n", flame, img.width * img.height);
-            // Bound: measured 259. Without the tracer scalars (blue tracers) only the red x axis would
-            // count, 17 pixels in the ring frame of the same size; 100 is 6x that and 0.4x the flame.
-            EXPECT_GT(flame, 100);
+            // Bound: measured 259 when written, 48-68 after the scene was tamed (smaller fire, commit
+            // 1abd4ef). Without the tracer scalars (blue tracers) only the red x axis would count, 17
+            // pixels in the ring frame of the same size; 34 is 2x that and 0.5x the tamed flame.
+            EXPECT_GT(flame, 34);
         }
         fs::remove_all(dir);
     }
