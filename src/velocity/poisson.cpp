@@ -5,10 +5,14 @@
 //   lap(A) = -omega_node                                (7-point Laplacian, multigrid V-cycle, multigrid.h)
 //   u = curl(A)                                         (central differences, 2nd-order one-sided at faces)
 //
+// Auto-mollification (SPEC §3) carries over: the splatted field is smoothed by a discrete Gaussian so that
+// each vorton's spread (splat + filter) has the second moment of the mollified core of kernel.h, a ball of
+// radius rho; with L = 2 this brings the 4k ring from 5.3 % to 3.0 % rms of direct-vortons at the same L.
 // Boundary modes: tight (A = 0 on the fitted box: the seed's "ring in a box"), expanded (the box grown by
 // half its size per side with the same node counts, A = 0 there; the velocity lives on that grid) and
 // free-space (Dirichlet A = 1/(4 pi) Sum alpha G from the vortons, poisson_boundary.h), which removes the
-// box's influence. Collapsed axes (2-D scenes) drop out of the Laplacian and the curl.
+// box's influence. Collapsed axes (2-D scenes) drop out of the Laplacian and the curl; the layer then acts
+// as line vortices of unit depth (2-D Green's function), unlike the 3-D kernels of the other methods.
 #include "velocity/poisson.h"
 
 #include <algorithm>

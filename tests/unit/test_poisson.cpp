@@ -165,6 +165,21 @@ TEST(Multigrid, ResidualFallsByBoundedFactorPerCycle) {
         }
 }
 
+TEST(Multigrid, ConvergesOnGridsThatDoNotCoarsenEvenly) {
+    // Cell counts that are not powers of two stop coarsening early (12 -> 6 -> 3, 10 -> 5, 7 never);
+    // the coarsest level is then solved by more sweeps, and the V-cycle must still converge. Measured:
+    // 5 cycles to 1e-9 and a max error of 1.2e-2; cap 10 cycles.
+    const int cells[3] = {12, 10, 7};
+    const double L[3] = {1.2, 1.0, 0.7};
+    const Solved s = Manufactured(cells, L, 0, 1e-9, 40);
+    std::printf("cells 12x10x7: cycles %d residual %.2e max error %.3e\n", s.result.cycles, s.result.residual,
+                s.maxError);
+    EXPECT_TRUE(s.result.converged);
+    EXPECT_LE(s.result.cycles, 10);
+    // Discretisation error of the sine at h = 0.1: O(pi^2 h^2 / 4) ~ 2.5e-2; bound 5e-2.
+    EXPECT_LT(s.maxError, 5e-2);
+}
+
 TEST(Multigrid, ReportsCapWhenNotConverged) {
     const int cells[3] = {32, 32, 16};
     const double L[3] = {1.0, 2.0, 0.5};
