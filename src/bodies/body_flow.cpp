@@ -53,28 +53,50 @@ FlowParams Params(const BodyDesc& body, Vec3 ambient) {
 
 Vec3 Flow(const FlowParams& p, Vec3 x) {
     const Vec3 s = x - p.c;
-    const float d2 = Dot(s, s);
-    const float d = std::sqrt(d2);
-    Vec3 u{0, 0, 0};
-    if (p.spin) u = Cross(p.strength, s) * (d2 * d > p.re3 ? 1.0f / (d2 * d) : 1.0f / p.re3);
-    if (p.displace && d > 0.0f) {
-        const Vec3 e = s / d;
-        const float dd = std::max(d, p.re);
-        const float k = 0.5f * p.re3 / (dd * dd * dd);
-        u += (e * (3.0f * Dot(p.relative, e)) - p.relative) * k;
+    const float d2 = s.x * s.x + s.y * s.y + s.z * s.z;
+    const float d3 = d2 * std::sqrt(d2);
+    const float inv = 1.0f / (d3 > p.re3 ? d3 : p.re3);
+    const float ks = (p.spin ? 1.0f : 0.0f) * inv, kd = (p.displace ? 1.0f : 0.0f) * (0.5f * p.re3) * inv;
+    const float q = 3.0f * (p.relative.x * s.x + p.relative.y * s.y + p.relative.z * s.z) / (d2 > 1e-30f ? d2 : 1e-30f);
+    return Cross(p.strength, s) * ks + (s * q - p.relative) * kd;
+}
+
+// The same formulas as Flow(), written branch-free over plain arrays so that the loop vectorises (the
+// per-particle cost is what the stage pays for every body and every particle).
+struct FlowConstants {
+    float sx0, sy0, sz0, ux0, uy0, uz0, spin, displace, cx, cy, cz, re3, half;
+};
+
+void FlowRange(const FlowConstants k, float dt, std::size_t count, float* __restrict px, float* __restrict py,
+               float* __restrict pz, float* __restrict vx, float* __restrict vy, float* __restrict vz) {
+    for (std::size_t i = 0; i < count; ++i) {
+        const float sx = px[i] - k.cx, sy = py[i] - k.cy, sz = pz[i] - k.cz;
+        const float d2 = sx * sx + sy * sy + sz * sz;
+        // max(|s|, R_e)^3 = max(|s|^3, R_e^3): one division serves both terms.
+        const float d3 = d2 * std::sqrt(d2);
+        const float inv = 1.0f / (d3 > k.re3 ? d3 : k.re3);
+        const float ks = k.spin * inv, kd = k.displace * k.half * inv;
+        const float q = 3.0f * (k.ux0 * sx + k.uy0 * sy + k.uz0 * sz) / (d2 > 1e-30f ? d2 : 1e-30f);  // 3 (U.e)/|s|
+        const float ux = (k.sy0 * sz - k.sz0 * sy) * ks + (sx * q - k.ux0) * kd;
+        const float uy = (k.sz0 * sx - k.sx0 * sz) * ks + (sy * q - k.uy0) * kd;
+        const float uz = (k.sx0 * sy - k.sy0 * sx) * ks + (sz * q - k.uz0) * kd;
+        px[i] += ux * dt;
+        py[i] += uy * dt;
+        pz[i] += uz * dt;
+        vx[i] += ux;
+        vy[i] += uy;
+        vz[i] += uz;
     }
-    return u;
 }
 
 void Apply(const FlowParams& p, Vec3Array& pos, Vec3Array* vel, float dt) {
     const std::size_t n = pos.size();
-    const bool haveVel = vel && vel->size() == n;
+    if (vel->size() != n) vel->resize(n);
+    const FlowConstants k{p.strength.x, p.strength.y, p.strength.z, p.relative.x, p.relative.y, p.relative.z,
+                          p.spin ? 1.0f : 0.0f, p.displace ? 1.0f : 0.0f, p.c.x, p.c.y, p.c.z, p.re3, 0.5f * p.re3};
     ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
-        for (std::size_t i = b; i < e; ++i) {
-            const Vec3 u = Flow(p, pos.get(i));
-            pos.add(i, u * dt);
-            if (haveVel) vel->add(i, u);
-        }
+        FlowRange(k, dt, e - b, pos.x.data() + b, pos.y.data() + b, pos.z.data() + b, vel->x.data() + b,
+                  vel->y.data() + b, vel->z.data() + b);
     });
 }
 

@@ -119,7 +119,7 @@ TEST(BodyPhysics, ProjectileSlowsMonotonicallyThroughStillFluid) {
     const double cd = cdSum / n;
     // A real sphere at high Re has C_d ~ 0.5 (subcritical); the scheme's drag is the impulse of the shed
     // vorticity (the displacement flow carries the tracers around the ball, so they add little). Bounds: a
-    // factor 8 either side of 1 (measured ~1.6 here and ~1.1 in flow past a fixed ball).
+    // factor 8 either side of 1 (measured 2.1 here and 1.2 in flow past a fixed ball).
     EXPECT_GT(cd, 0.125);
     EXPECT_LT(cd, 8.0);
     std::printf("VALIDATION case=projectile_drag measured_cd=%.3f steps=%d final_speed=%.3f (from 4)\n", cd, n, prev);
