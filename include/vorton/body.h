@@ -52,11 +52,11 @@ struct BodyDesc {
     Vec3 position{0.0f, 0.0f, 0.0f};  ///< Centre (m).
     /// Body-to-world rotation, unit quaternion (w, x, y, z); normalised when added. Matters for boxes.
     Quat orientation;
-    float radius = 0.2f;                    ///< Sphere radius (m), > 0. Typical 0.2 (the reference ball).
-    Vec3 halfExtents{0.2f, 0.2f, 0.2f};     ///< Box half extents along the body axes (m), each > 0.
+    float radius = 0.2f;                 ///< Sphere radius (m), > 0. Typical 0.2 (the reference ball).
+    Vec3 halfExtents{0.2f, 0.2f, 0.2f};  ///< Box half extents along the body axes (m), each > 0.
     /// Mass (kg), > 0. Neutrally buoyant at rho0 * volume (0.0335 kg for R = 0.2 at rho0 = 1). Typical 0.02.
     float mass = 1.0f;
-    Vec3 velocity{0.0f, 0.0f, 0.0f};         ///< Linear velocity of the centre (m/s). Zero for fixed bodies.
+    Vec3 velocity{0.0f, 0.0f, 0.0f};  ///< Linear velocity of the centre (m/s). Zero for fixed bodies.
     /// Angular velocity Omega (rad/s, the true rotation rate; the vorticity of solid rotation is 2 Omega).
     Vec3 angularVelocity{0.0f, 0.0f, 0.0f};
     float temperature = 0.0f;  ///< K; 0 = ambient (Settings::ambientTemperature). Used with Settings::heat.
@@ -99,7 +99,7 @@ struct BodyImpulse {
     Vec3 angular{0.0f, 0.0f, 0.0f};
     Vec3 linearFromVortons{0.0f, 0.0f, 0.0f};   ///< The vorton part of `linear` (N s).
     Vec3 angularFromVortons{0.0f, 0.0f, 0.0f};  ///< The vorton part of `angular` (N m s).
-    double heat = 0.0;         ///< Heat (J) that flowed from the body into the fluid (negative: into the body).
+    double heat = 0.0;  ///< Heat (J) that flowed from the body into the fluid (negative: into the body).
     std::uint32_t vortonContacts = 0;  ///< Vortons treated by the boundary condition.
     std::uint32_t tracerContacts = 0;  ///< Tracers projected to the surface.
 };

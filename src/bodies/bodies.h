@@ -50,7 +50,8 @@ Vec3 BodyFlowVelocity(const BodyDesc& body, Vec3 ambient, Vec3 x);
 /// splitting). No-op for a body at rest relative to the ambient flow without spin.
 void AdvectByBodyFlow(Simulation::Impl& sim, const BodyDesc& body, float dt);
 /// Finds the vortons touching the body (distance to the surface < boundaryThickness * r) and the fluid
-/// velocity at their contact points (this step's field plus the flow the bodies induce by their motion). Must run before LinearizeVortonBoundary / ApplyVortonBoundary for this body.
+/// velocity at their contact points (this step's field plus the flow the bodies induce by their motion). Must
+/// run before LinearizeVortonBoundary / ApplyVortonBoundary for this body.
 void PrepareVortonContacts(Simulation::Impl& sim, const BodyDesc& body);
 /// Adds the linear response of the vortons' impulse on the body to its velocities (placements held fixed).
 void LinearizeVortonBoundary(const Simulation::Impl& sim, const BodyDesc& body, BodyLinearization* lin);

@@ -80,7 +80,8 @@ double SampleBodyDensity(const Simulation::Impl& sim, const BodyDesc& body) {
                 const Vec3 x = sim.pos.get(i);
                 for (int k = 0; k < kSamples; ++k) {
                     double w = 1.0;
-                    for (int a = 0; a < 3 && w > 0.0; ++a) w *= std::max(0.0, 1.0 - std::fabs(double(x[a]) - pts[k][a]) / h[a]);
+                    for (int a = 0; a < 3 && w > 0.0; ++a)
+                        w *= std::max(0.0, 1.0 - std::fabs(double(x[a]) - pts[k][a]) / h[a]);
                     if (w > 0.0) {
                         d.rho[k] += dev * vol * w;
                         d.volume[k] += vol * w;

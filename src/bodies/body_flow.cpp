@@ -57,7 +57,8 @@ Vec3 Flow(const FlowParams& p, Vec3 x) {
     const float d3 = d2 * std::sqrt(d2);
     const float inv = 1.0f / (d3 > p.re3 ? d3 : p.re3);
     const float ks = (p.spin ? 1.0f : 0.0f) * inv, kd = (p.displace ? 1.0f : 0.0f) * (0.5f * p.re3) * inv;
-    const float q = 3.0f * (p.relative.x * s.x + p.relative.y * s.y + p.relative.z * s.z) / (d2 > 1e-30f ? d2 : 1e-30f);
+    const float q =
+        3.0f * (p.relative.x * s.x + p.relative.y * s.y + p.relative.z * s.z) / (d2 > 1e-30f ? d2 : 1e-30f);
     return Cross(p.strength, s) * ks + (s * q - p.relative) * kd;
 }
 
@@ -76,7 +77,8 @@ void FlowRange(const FlowConstants k, float dt, std::size_t count, float* __rest
         const float d3 = d2 * std::sqrt(d2);
         const float inv = 1.0f / (d3 > k.re3 ? d3 : k.re3);
         const float ks = k.spin * inv, kd = k.displace * k.half * inv;
-        const float q = 3.0f * (k.ux0 * sx + k.uy0 * sy + k.uz0 * sz) / (d2 > 1e-30f ? d2 : 1e-30f);  // 3 (U.e)/|s|
+        const float q =
+            3.0f * (k.ux0 * sx + k.uy0 * sy + k.uz0 * sz) / (d2 > 1e-30f ? d2 : 1e-30f);  // 3 (U.e)/|s|
         const float ux = (k.sy0 * sz - k.sz0 * sy) * ks + (sx * q - k.ux0) * kd;
         const float uy = (k.sz0 * sx - k.sx0 * sz) * ks + (sy * q - k.uy0) * kd;
         const float uz = (k.sx0 * sy - k.sy0 * sx) * ks + (sz * q - k.uz0) * kd;
@@ -92,8 +94,19 @@ void FlowRange(const FlowConstants k, float dt, std::size_t count, float* __rest
 void Apply(const FlowParams& p, Vec3Array& pos, Vec3Array* vel, float dt) {
     const std::size_t n = pos.size();
     if (vel->size() != n) vel->resize(n);
-    const FlowConstants k{p.strength.x, p.strength.y, p.strength.z, p.relative.x, p.relative.y, p.relative.z,
-                          p.spin ? 1.0f : 0.0f, p.displace ? 1.0f : 0.0f, p.c.x, p.c.y, p.c.z, p.re3, 0.5f * p.re3};
+    const FlowConstants k{p.strength.x,
+                          p.strength.y,
+                          p.strength.z,
+                          p.relative.x,
+                          p.relative.y,
+                          p.relative.z,
+                          p.spin ? 1.0f : 0.0f,
+                          p.displace ? 1.0f : 0.0f,
+                          p.c.x,
+                          p.c.y,
+                          p.c.z,
+                          p.re3,
+                          0.5f * p.re3};
     ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
         FlowRange(k, dt, e - b, pos.x.data() + b, pos.y.data() + b, pos.z.data() + b, vel->x.data() + b,
                   vel->y.data() + b, vel->z.data() + b);
@@ -107,7 +120,9 @@ Vec3 BodySpinStrength(const BodyDesc& body) {
     return body.angularVelocity * float(BodyVolume(body) / (4.0 * kPi) * 2.0 * body.spin);
 }
 
-Vec3 BodyFlowVelocity(const BodyDesc& body, Vec3 ambient, Vec3 x) { return Flow(Params(body, ambient), x); }
+Vec3 BodyFlowVelocity(const BodyDesc& body, Vec3 ambient, Vec3 x) {
+    return Flow(Params(body, ambient), x);
+}
 
 void AdvectByBodyFlow(Simulation::Impl& sim, const BodyDesc& body, float dt) {
     const FlowParams p = Params(body, sim.settings.ambientVelocity);

@@ -30,7 +30,9 @@ inline Vec3 Rotate(Quat q, Vec3 v) {
     return v + t * q.w + Cross(u, t);
 }
 /// Inverse rotation (world to body).
-inline Vec3 RotateInverse(Quat q, Vec3 v) { return Rotate(Quat{q.w, -q.x, -q.y, -q.z}, v); }
+inline Vec3 RotateInverse(Quat q, Vec3 v) {
+    return Rotate(Quat{q.w, -q.x, -q.y, -q.z}, v);
+}
 
 /// One step of q' = q + dt/2 (0, Omega) q, renormalised (Omega in world axes, rad/s).
 inline Quat IntegrateOrientation(Quat q, Vec3 w, float dt) {
@@ -99,7 +101,9 @@ inline float BoundingRadius(const BodyDesc& b) {
 /// Distance particles are kept outside the surface: well above float round-off at the body's coordinates,
 /// far below any physical length (1e-4 of the body size).
 inline float Clearance(const BodyDesc& b) {
-    const float size = b.shape == BodyShape::Sphere ? b.radius : std::max({b.halfExtents.x, b.halfExtents.y, b.halfExtents.z});
+    const float size = b.shape == BodyShape::Sphere
+                           ? b.radius
+                           : std::max({b.halfExtents.x, b.halfExtents.y, b.halfExtents.z});
     const float coord = std::max({std::fabs(b.position.x), std::fabs(b.position.y), std::fabs(b.position.z)});
     return 1e-4f * size + 4e-7f * (coord + size);
 }
@@ -123,7 +127,8 @@ inline Vec3 PrincipalInertia(const BodyDesc& b) {
         return {i, i, i};
     }
     const Vec3 h = b.halfExtents;
-    return {m / 3.0f * (h.y * h.y + h.z * h.z), m / 3.0f * (h.x * h.x + h.z * h.z), m / 3.0f * (h.x * h.x + h.y * h.y)};
+    return {m / 3.0f * (h.y * h.y + h.z * h.z), m / 3.0f * (h.x * h.x + h.z * h.z),
+            m / 3.0f * (h.x * h.x + h.y * h.y)};
 }
 
 /// Omega change from an angular impulse L (world axes): R I^-1 R^T L.

@@ -39,36 +39,44 @@ BodyExchange ExchangeHeat(Simulation::Impl& sim, const BodyDesc& body, float dt)
     if (n == 0 || sim.temperature.size() != n || !(body.conductivity > 0.0f)) return {};
     const float reach = BoundingRadius(body);
     const double cp = double(sim.settings.ambientDensity) * sim.settings.combustionConstants.specificHeat;
-    auto capacity = [&](std::size_t i) { return cp * kFourThirdsPi * double(sim.radius[i]) * sim.radius[i] * sim.radius[i]; };
+    auto capacity = [&](std::size_t i) {
+        return cp * kFourThirdsPi * double(sim.radius[i]) * sim.radius[i] * sim.radius[i];
+    };
 
     double a = 1.0 - std::exp(-double(body.conductivity) * dt);
     if (body.heatCapacity > 0.0f) {
         // Pass 1: capacity of the touching fluid, for the no-crossing limit.
-        const BodyExchange touching = ReduceHalving<BodyExchange>(0, n, 2048, [&](std::size_t b, std::size_t e) {
-            BodyExchange ex;
-            for (std::size_t i = b; i < e; ++i)
-                if (Touching(body, reach, sim.pos.get(i), sim.radius[i])) ex.capacity += capacity(i);
-            return ex;
-        }, Combine);
+        const BodyExchange touching = ReduceHalving<BodyExchange>(
+            0, n, 2048,
+            [&](std::size_t b, std::size_t e) {
+                BodyExchange ex;
+                for (std::size_t i = b; i < e; ++i)
+                    if (Touching(body, reach, sim.pos.get(i), sim.radius[i])) ex.capacity += capacity(i);
+                return ex;
+            },
+            Combine);
         a = std::min(a, double(body.heatCapacity) / (double(body.heatCapacity) + touching.capacity));
     }
     const float af = float(a);
     const float tb = body.temperature;
     // Pass 2: relax the touching vortons, sum the heat they received.
-    return ReduceHalving<BodyExchange>(0, n, 2048, [&](std::size_t b, std::size_t e) {
-        BodyExchange ex;
-        for (std::size_t i = b; i < e; ++i) {
-            if (!Touching(body, reach, sim.pos.get(i), sim.radius[i])) continue;
-            const float t0 = sim.temperature[i];
-            const float t1 = t0 + (tb - t0) * af;
-            sim.temperature[i] = t1;
-            const double q = capacity(i) * (double(t1) - double(t0));
-            ex.heat += q;
-            ex.capacity += capacity(i);
-            ++ex.contacts;
-        }
-        return ex;
-    }, Combine);
+    return ReduceHalving<BodyExchange>(
+        0, n, 2048,
+        [&](std::size_t b, std::size_t e) {
+            BodyExchange ex;
+            for (std::size_t i = b; i < e; ++i) {
+                if (!Touching(body, reach, sim.pos.get(i), sim.radius[i])) continue;
+                const float t0 = sim.temperature[i];
+                const float t1 = t0 + (tb - t0) * af;
+                sim.temperature[i] = t1;
+                const double q = capacity(i) * (double(t1) - double(t0));
+                ex.heat += q;
+                ex.capacity += capacity(i);
+                ++ex.contacts;
+            }
+            return ex;
+        },
+        Combine);
 }
 
 }  // namespace vorton::detail

@@ -93,12 +93,15 @@ bool SolveCoupledVelocities(const BodyDesc& body, const BodyLinearization& lin, 
 
 namespace {
 
-Vec3 ToVec(const double (&v)[3]) { return {float(v[0]), float(v[1]), float(v[2])}; }
+Vec3 ToVec(const double (&v)[3]) {
+    return {float(v[0]), float(v[1]), float(v[2])};
+}
 
 bool FiniteBody(const BodyDesc& d) {
     const Quat& q = d.orientation;
-    return IsFinite(d.position) && IsFinite(d.velocity) && IsFinite(d.angularVelocity) && std::isfinite(q.w) &&
-           std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z) && std::isfinite(d.temperature);
+    return IsFinite(d.position) && IsFinite(d.velocity) && IsFinite(d.angularVelocity) &&
+           std::isfinite(q.w) && std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z) &&
+           std::isfinite(d.temperature);
 }
 
 }  // namespace
@@ -129,8 +132,10 @@ Status StepBodies(Simulation::Impl& sim, float dt) {
 
         BodyImpulse& imp = info.impulse;
         imp = BodyImpulse{};
-        const double linear[3] = {v.linear[0] + t.linear[0], v.linear[1] + t.linear[1], v.linear[2] + t.linear[2]};
-        const double angular[3] = {v.angular[0] + t.angular[0], v.angular[1] + t.angular[1], v.angular[2] + t.angular[2]};
+        const double linear[3] = {v.linear[0] + t.linear[0], v.linear[1] + t.linear[1],
+                                  v.linear[2] + t.linear[2]};
+        const double angular[3] = {v.angular[0] + t.angular[0], v.angular[1] + t.angular[1],
+                                   v.angular[2] + t.angular[2]};
         imp.linear = ToVec(linear);
         imp.angular = ToVec(angular);
         imp.linearFromVortons = ToVec(v.linear);
@@ -149,8 +154,9 @@ Status StepBodies(Simulation::Impl& sim, float dt) {
     sim.times.ms[kPhaseBodies] += timer.Lap();
     for (const BodyInfo& info : sim.bodies)
         if (!FiniteBody(info.desc))
-            return {StatusCode::NonFinite, "non-finite body #" + std::to_string(info.handle.id) + " state at step " +
-                                               std::to_string(sim.step + 1) + " after stage 'bodies'"};
+            return {StatusCode::NonFinite, "non-finite body #" + std::to_string(info.handle.id) +
+                                               " state at step " + std::to_string(sim.step + 1) +
+                                               " after stage 'bodies'"};
     return {};
 }
 

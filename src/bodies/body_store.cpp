@@ -30,14 +30,16 @@ Status Bad(const std::string& field, double v, const char* expect) {
 
 Status CheckVec(const char* field, Vec3 v) {
     for (int a = 0; a < 3; ++a)
-        if (!std::isfinite(v[a])) return Bad(std::string(field) + "[" + char('0' + a) + "]", v[a], "must be finite");
+        if (!std::isfinite(v[a]))
+            return Bad(std::string(field) + "[" + char('0' + a) + "]", v[a], "must be finite");
     return {};
 }
 
 Status CheckQuat(const char* field, Quat q) {
     const float c[4] = {q.w, q.x, q.y, q.z};
     for (int a = 0; a < 4; ++a)
-        if (!std::isfinite(c[a])) return Bad(std::string(field) + "[" + char('0' + a) + "]", c[a], "must be finite");
+        if (!std::isfinite(c[a]))
+            return Bad(std::string(field) + "[" + char('0' + a) + "]", c[a], "must be finite");
     const double n = double(q.w) * q.w + double(q.x) * q.x + double(q.y) * q.y + double(q.z) * q.z;
     if (!(n > 1e-12)) return Bad(field, std::sqrt(n), "must be a non-zero quaternion [w, x, y, z]");
     return {};
@@ -62,7 +64,8 @@ Status Validate(const BodyDesc& d) {
     if (d.shape == BodyShape::Box)
         for (int a = 0; a < 3; ++a)
             if (!(d.halfExtents[a] > 0))
-                return Bad(std::string("halfExtents[") + char('0' + a) + "]", d.halfExtents[a], "must be > 0");
+                return Bad(std::string("halfExtents[") + char('0' + a) + "]", d.halfExtents[a],
+                           "must be > 0");
     if (!(std::isfinite(d.mass) && d.mass > 0)) return Bad("mass", d.mass, "must be finite and > 0");
     if (!(std::isfinite(d.temperature) && d.temperature >= 0))
         return Bad("temperature", d.temperature, "must be finite and >= 0 K (0 = ambient)");
@@ -72,10 +75,12 @@ Status Validate(const BodyDesc& d) {
         return Bad("conductivity", d.conductivity, "must be finite and >= 0 1/s");
     if (!(d.boundaryThickness > 0 && d.boundaryThickness <= 10))
         return Bad("boundaryThickness", d.boundaryThickness, "must be in (0, 10] vorton radii");
-    if (!(d.boundaryGain >= 0 && d.boundaryGain <= 1)) return Bad("boundaryGain", d.boundaryGain, "must be in [0, 1]");
+    if (!(d.boundaryGain >= 0 && d.boundaryGain <= 1))
+        return Bad("boundaryGain", d.boundaryGain, "must be in [0, 1]");
     if (!(d.spin >= 0 && d.spin <= 10)) return Bad("spin", d.spin, "must be in [0, 10]");
     if (d.mode == BodyMode::Fixed && !(d.velocity == Vec3{0, 0, 0}))
-        return Status::Invalid("body.velocity: a fixed body must have zero velocity (use mode kinematic to move it)");
+        return Status::Invalid(
+            "body.velocity: a fixed body must have zero velocity (use mode kinematic to move it)");
     return {};
 }
 
@@ -84,8 +89,12 @@ double BodyVolume(const BodyDesc& d) {
     return 8.0 * double(d.halfExtents.x) * d.halfExtents.y * d.halfExtents.z;
 }
 
-const char* ToString(BodyShape s) { return int(s) >= 0 && int(s) < 2 ? kShapes[int(s)] : "unknown"; }
-const char* ToString(BodyMode m) { return int(m) >= 0 && int(m) < 3 ? kModes[int(m)] : "unknown"; }
+const char* ToString(BodyShape s) {
+    return int(s) >= 0 && int(s) < 2 ? kShapes[int(s)] : "unknown";
+}
+const char* ToString(BodyMode m) {
+    return int(m) >= 0 && int(m) < 3 ? kModes[int(m)] : "unknown";
+}
 bool Parse(const std::string& n, BodyShape* out) {
     for (int i = 0; i < 2; ++i)
         if (n == kShapes[i]) {
@@ -113,7 +122,9 @@ auto FindBody(Vector& bodies, BodyHandle h) -> decltype(bodies.data()) {
     return it != bodies.end() && it->handle.id == h.id && h.id != 0 ? &*it : nullptr;
 }
 
-Status Unknown(BodyHandle h) { return Status::Invalid("body handle " + std::to_string(h.id) + ": unknown body"); }
+Status Unknown(BodyHandle h) {
+    return Status::Invalid("body handle " + std::to_string(h.id) + ": unknown body");
+}
 
 }  // namespace
 
@@ -152,7 +163,8 @@ Status Simulation::SetBodyState(BodyHandle handle, const BodyState& state) {
     if (!(std::isfinite(state.temperature) && state.temperature > 0))
         return Bad("temperature", state.temperature, "must be finite and > 0 K");
     if (b->desc.mode == BodyMode::Fixed && !(state.velocity == Vec3{0, 0, 0}))
-        return Status::Invalid("body.velocity: a fixed body must have zero velocity (use mode kinematic to move it)");
+        return Status::Invalid(
+            "body.velocity: a fixed body must have zero velocity (use mode kinematic to move it)");
     b->desc.position = state.position;
     b->desc.orientation = detail::Normalized(state.orientation);
     b->desc.velocity = state.velocity;
@@ -181,7 +193,11 @@ Status Simulation::GetBodyImpulse(BodyHandle handle, BodyImpulse* impulse) const
     return {};
 }
 
-std::size_t Simulation::BodyCount() const { return mImpl->bodies.size(); }
-Span<const BodyInfo> Simulation::Bodies() const { return {mImpl->bodies.data(), mImpl->bodies.size()}; }
+std::size_t Simulation::BodyCount() const {
+    return mImpl->bodies.size();
+}
+Span<const BodyInfo> Simulation::Bodies() const {
+    return {mImpl->bodies.data(), mImpl->bodies.size()};
+}
 
 }  // namespace vorton

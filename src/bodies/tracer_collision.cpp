@@ -86,7 +86,8 @@ void LinearizeTracerCollisions(const Simulation::Impl& sim, const BodyDesc& body
                 const Vec3 xn = sp.contact + sp.normal * clear;
                 const double s[3] = {double(xn.x) - c.x, double(xn.y) - c.y, double(xn.z) - c.z};
                 const double u[3] = {sim.tracerVel.x[i], sim.tracerVel.y[i], sim.tracerVel.z[i]};
-                const double su[3] = {s[1] * u[2] - s[2] * u[1], s[2] * u[0] - s[0] * u[2], s[0] * u[1] - s[1] * u[0]};
+                const double su[3] = {s[1] * u[2] - s[2] * u[1], s[2] * u[0] - s[0] * u[2],
+                                      s[0] * u[1] - s[1] * u[0]};
                 // [s]x and [s]x [s]x = s s^T - |s|^2 I.
                 const double S[3][3] = {{0, -s[2], s[1]}, {s[2], 0, -s[0]}, {-s[1], s[0], 0}};
                 const double s2 = s[0] * s[0] + s[1] * s[1] + s[2] * s[2];
@@ -95,10 +96,10 @@ void LinearizeTracerCollisions(const Simulation::Impl& sim, const BodyDesc& body
                     l.c[3 + r] += mt * su[r];
                     l.A[r][r] -= mt;
                     for (int k = 0; k < 3; ++k) {
-                        l.A[r][3 + k] += mt * S[r][k];         // -m [ -[s]x ]
-                        l.A[3 + r][k] -= mt * S[r][k];         // -m [s]x
+                        l.A[r][3 + k] += mt * S[r][k];  // -m [ -[s]x ]
+                        l.A[3 + r][k] -= mt * S[r][k];  // -m [s]x
                         const double ss = s[r] * s[k] - (r == k ? s2 : 0.0);
-                        l.A[3 + r][3 + k] += mt * ss;          // -m [s]x (-[s]x) = m [s]x [s]x
+                        l.A[3 + r][3 + k] += mt * ss;  // -m [s]x (-[s]x) = m [s]x [s]x
                     }
                 }
             }
@@ -136,7 +137,8 @@ BodyExchange CollideTracers(Simulation::Impl& sim, const BodyDesc& body, float t
             const Vec3 u = sim.tracerVel.get(i);
             sim.tracerPos.set(i, xn);
             sim.tracerVel.set(i, vs);
-            const double dp[3] = {mass * (double(vs.x) - u.x), mass * (double(vs.y) - u.y), mass * (double(vs.z) - u.z)};
+            const double dp[3] = {mass * (double(vs.x) - u.x), mass * (double(vs.y) - u.y),
+                                  mass * (double(vs.z) - u.z)};
             const double s[3] = {double(xn.x) - c.x, double(xn.y) - c.y, double(xn.z) - c.z};
             ex.linear[0] -= dp[0];
             ex.linear[1] -= dp[1];

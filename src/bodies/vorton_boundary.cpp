@@ -9,8 +9,8 @@
 //   the vorticity that cancels the relative flow at the contact point (no-through, no-slip) is its old
 //   vorticity plus its share of the vortex sheet gamma = d x v_rel whose velocity jump removes the residual
 //   slip v_rel (measured with the old vorticity in place):
-//     omega_target = omega + a (d x v_rel) / V,   a = share V^(2/3)  (its lattice cross-section h^2, h^3 = V),
-//     share = min(1, A_body / Sum_touching V^(2/3))  (vortons crowded at the surface share its area);
+//     omega_target = omega + a (d x v_rel) / V,   a = share V^(2/3)  (its lattice cross-section h^2, h^3 =
+//     V), share = min(1, A_body / Sum_touching V^(2/3))  (vortons crowded at the surface share its area);
 //   the temporal gain blends it with the old vorticity:  omega' = (1 - gain) omega + gain omega_target.
 //   So vorticity the flow brings to the body is kept (only the slip is corrected), and the iteration over
 //   steps converges to no slip at the contact points.
@@ -119,7 +119,8 @@ void ContactVelocities(Simulation::Impl& sim, BodyScratch& bs) {
         if (needDirect[k]) bs.direct.push_back(std::uint32_t(k));
     if (!bs.direct.empty()) {
         bs.directPoint.resize(bs.direct.size());
-        for (std::size_t o = 0; o < bs.direct.size(); ++o) bs.directPoint.set(o, bs.contactPoint.get(bs.direct[o]));
+        for (std::size_t o = 0; o < bs.direct.size(); ++o)
+            bs.directPoint.set(o, bs.contactPoint.get(bs.direct[o]));
         if (sourcesValid) {
             DirectVelocity(vc.sources, bs.directPoint, &bs.directVelocity);
         } else {
@@ -133,7 +134,8 @@ void ContactVelocities(Simulation::Impl& sim, BodyScratch& bs) {
         for (std::size_t k = b; k < e; ++k) {
             const Vec3 xc = bs.contactPoint.get(k);
             Vec3 u = bs.contactVelocity.get(k);
-            for (const BodyInfo& other : sim.bodies) u += BodyFlowVelocity(other.desc, sim.settings.ambientVelocity, xc);
+            for (const BodyInfo& other : sim.bodies)
+                u += BodyFlowVelocity(other.desc, sim.settings.ambientVelocity, xc);
             bs.contactVelocity.set(k, u);
         }
     });
@@ -166,9 +168,15 @@ ContactPlan Plan(const Simulation::Impl& sim, const BodyDesc& body, float clear,
 
 // [v]_x as a 3x3 matrix (row-major): [v]_x w = v x w.
 void Skew(const double v[3], double m[3][3]) {
-    m[0][0] = 0;     m[0][1] = -v[2]; m[0][2] = v[1];
-    m[1][0] = v[2];  m[1][1] = 0;     m[1][2] = -v[0];
-    m[2][0] = -v[1]; m[2][1] = v[0];  m[2][2] = 0;
+    m[0][0] = 0;
+    m[0][1] = -v[2];
+    m[0][2] = v[1];
+    m[1][0] = v[2];
+    m[1][1] = 0;
+    m[1][2] = -v[0];
+    m[2][0] = -v[1];
+    m[2][1] = v[0];
+    m[2][2] = 0;
 }
 
 void MatMul(const double a[3][3], const double b[3][3], double out[3][3]) {
@@ -197,14 +205,16 @@ void PrepareVortonContacts(Simulation::Impl& sim, const BodyDesc& body) {
     bs.touching.assign(n, 0);
     ParallelChunks(n, 2048, [&](std::size_t b, std::size_t e) {
         SurfacePoint sp;
-        for (std::size_t i = b; i < e; ++i) bs.touching[i] = Touching(body, reach, sim.pos.get(i), sim.radius[i], &sp);
+        for (std::size_t i = b; i < e; ++i)
+            bs.touching[i] = Touching(body, reach, sim.pos.get(i), sim.radius[i], &sp);
     });
     for (std::size_t i = 0; i < n; ++i)
         if (bs.touching[i]) bs.contacts.push_back(std::uint32_t(i));
     const std::size_t m = bs.contacts.size();
     if (m == 0) return;
     bs.contactPoint.resize(m);
-    for (std::size_t k = 0; k < m; ++k) bs.contactPoint.set(k, QuerySurface(body, sim.pos.get(bs.contacts[k])).contact);
+    for (std::size_t k = 0; k < m; ++k)
+        bs.contactPoint.set(k, QuerySurface(body, sim.pos.get(bs.contacts[k])).contact);
     ContactVelocities(sim, bs);
     // Sheet share: the touching vortons' patches V^(2/3) cover at most the body's surface; where they
     // over-cover it (vortons pushed together at the surface) they share it in proportion.
@@ -245,7 +255,8 @@ void LinearizeVortonBoundary(const Simulation::Impl& sim, const BodyDesc& body, 
                 const Vec3 du = Cross(p.d, u);
                 const Vec3 wn = p.sp.normal * Dot(w, p.sp.normal);
                 // Constant part: alpha' - alpha at X = 0.
-                const double c0[3] = {vol * g * (double(p.k) * du.x - wn.x), vol * g * (double(p.k) * du.y - wn.y),
+                const double c0[3] = {vol * g * (double(p.k) * du.x - wn.x),
+                                      vol * g * (double(p.k) * du.y - wn.y),
                                       vol * g * (double(p.k) * du.z - wn.z)};
                 // Spin term 2 spin (Omega . n) n: d alpha / dOmega += V g 2 spin n n^T.
                 const double nn[3] = {p.sp.normal.x, p.sp.normal.y, p.sp.normal.z};
@@ -311,14 +322,16 @@ BodyExchange ApplyVortonBoundary(Simulation::Impl& sim, const BodyDesc& body) {
             const Vec3 w = sim.vort.get(i);
             // Correction that cancels the residual slip, and the normal component relaxed to the body's.
             const Vec3 n = p.sp.normal;
-            const Vec3 change = Cross(p.d, p.vrel) * p.k + n * (2.0f * body.spin * Dot(body.angularVelocity, n) - Dot(w, n));
+            const Vec3 change =
+                Cross(p.d, p.vrel) * p.k + n * (2.0f * body.spin * Dot(body.angularVelocity, n) - Dot(w, n));
             const Vec3 wn = w + change * gain;
             sim.pos.set(i, p.xn);
             sim.vort.set(i, wn);
             // Impulse and angular impulse of the vorticity change at the new position, in double.
             const double vol = kFourThirdsPi * double(r) * r * r;
             const double s1[3] = {double(p.xn.x) - c.x, double(p.xn.y) - c.y, double(p.xn.z) - c.z};
-            const double da[3] = {(double(wn.x) - w.x) * vol, (double(wn.y) - w.y) * vol, (double(wn.z) - w.z) * vol};
+            const double da[3] = {(double(wn.x) - w.x) * vol, (double(wn.y) - w.y) * vol,
+                                  (double(wn.z) - w.z) * vol};
             double di[3], dl[3];
             Cross(s1, da, di);
             AngularTerm(s1, da, dl);

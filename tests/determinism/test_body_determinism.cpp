@@ -79,12 +79,16 @@ bool SameBodies(const Simulation& a, const Simulation& b, std::string* where) {
     }
     for (std::size_t i = 0; i < x.size(); ++i) {
         const BodyDesc &p = x[i].desc, &q = y[i].desc;
-        const float u[] = {p.position.x, p.position.y, p.position.z, p.velocity.x, p.velocity.y, p.velocity.z,
-                           p.angularVelocity.x, p.angularVelocity.y, p.angularVelocity.z, p.orientation.w,
-                           p.orientation.x, p.temperature, x[i].impulse.linear.x, x[i].impulse.angular.y};
-        const float v[] = {q.position.x, q.position.y, q.position.z, q.velocity.x, q.velocity.y, q.velocity.z,
-                           q.angularVelocity.x, q.angularVelocity.y, q.angularVelocity.z, q.orientation.w,
-                           q.orientation.x, q.temperature, y[i].impulse.linear.x, y[i].impulse.angular.y};
+        const float u[] = {p.position.x,          p.position.y,          p.position.z,
+                           p.velocity.x,          p.velocity.y,          p.velocity.z,
+                           p.angularVelocity.x,   p.angularVelocity.y,   p.angularVelocity.z,
+                           p.orientation.w,       p.orientation.x,       p.temperature,
+                           x[i].impulse.linear.x, x[i].impulse.angular.y};
+        const float v[] = {q.position.x,          q.position.y,          q.position.z,
+                           q.velocity.x,          q.velocity.y,          q.velocity.z,
+                           q.angularVelocity.x,   q.angularVelocity.y,   q.angularVelocity.z,
+                           q.orientation.w,       q.orientation.x,       q.temperature,
+                           y[i].impulse.linear.x, y[i].impulse.angular.y};
         if (std::memcmp(u, v, sizeof u) != 0) {
             *where = "body #" + std::to_string(x[i].handle.id) + " state";
             return false;
@@ -106,12 +110,14 @@ void SweepThreads(const std::string& name, int steps, long vortons, long tracers
     for (int k = 0; k < steps; ++k) {
         Drive(ref, k);
         ASSERT_TRUE(ref.sim->Step(scene.dt).ok());
-        for (const BodyInfo& b : ref.sim->Bodies()) contacts += b.impulse.vortonContacts + b.impulse.tracerContacts;
+        for (const BodyInfo& b : ref.sim->Bodies())
+            contacts += b.impulse.vortonContacts + b.impulse.tracerContacts;
         for (std::size_t r = 0; r < runs.size(); ++r) {
             Drive(runs[r], k);
             ASSERT_TRUE(runs[r].sim->Step(scene.dt).ok());
             std::string where;
-            ASSERT_TRUE(test::SameState(*ref.sim, *runs[r].sim, &where) && SameBodies(*ref.sim, *runs[r].sim, &where))
+            ASSERT_TRUE(test::SameState(*ref.sim, *runs[r].sim, &where) &&
+                        SameBodies(*ref.sim, *runs[r].sim, &where))
                 << "run " << r << " differs at step " << k + 1 << ": " << where << " (hash " << std::hex
                 << ref.sim->StateHash() << " vs " << runs[r].sim->StateHash() << ")";
         }
@@ -122,8 +128,14 @@ void SweepThreads(const std::string& name, int steps, long vortons, long tracers
 
 }  // namespace
 
-TEST(BodyDeterminism, AllModesAndShapesEveryStepAnyThreadCount) { SweepThreads("projectile-spiral", 40, 1500, 8000); }
+TEST(BodyDeterminism, AllModesAndShapesEveryStepAnyThreadCount) {
+    SweepThreads("projectile-spiral", 40, 1500, 8000);
+}
 
-TEST(BodyDeterminism, HeatExchangeAndBuoyancy) { SweepThreads("hot-ball", 25, 1500, 5000); }
+TEST(BodyDeterminism, HeatExchangeAndBuoyancy) {
+    SweepThreads("hot-ball", 25, 1500, 5000);
+}
 
-TEST(BodyDeterminism, FlowPastBallWithEmitters) { SweepThreads("flow-past-ball", 60, -1, -1); }
+TEST(BodyDeterminism, FlowPastBallWithEmitters) {
+    SweepThreads("flow-past-ball", 60, -1, -1);
+}

@@ -3,10 +3,10 @@
 // (impulse, angular impulse and heat are minus what the fluid received, to round-off), particles never
 // left inside a body, buoyancy of the first step, scene files and --stats.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <fstream>
-#include <unistd.h>
 #include <string>
 #include <vector>
 
@@ -64,8 +64,10 @@ double Distance(const BodyDesc& b, Vec3 x) {
 void ExpectNothingInside(const Simulation& sim, const char* where) {
     for (const BodyInfo& b : sim.Bodies()) {
         const Vec3Span v = sim.VortonPositions(), t = sim.TracerPositions();
-        for (std::size_t i = 0; i < v.size(); ++i) ASSERT_GE(Distance(b.desc, v[i]), 0.0) << where << ": vorton " << i;
-        for (std::size_t i = 0; i < t.size(); ++i) ASSERT_GE(Distance(b.desc, t[i]), 0.0) << where << ": tracer " << i;
+        for (std::size_t i = 0; i < v.size(); ++i)
+            ASSERT_GE(Distance(b.desc, v[i]), 0.0) << where << ": vorton " << i;
+        for (std::size_t i = 0; i < t.size(); ++i)
+            ASSERT_GE(Distance(b.desc, t[i]), 0.0) << where << ": tracer " << i;
     }
 }
 
@@ -218,10 +220,13 @@ TEST(Bodies, VortonExchangeConservesImpulseAndAngularImpulse) {
                 const double vol = 4.0 / 3.0 * kPi * double(r[i]) * r[i] * r[i];
                 const double s[3] = {double(x[i].x) - st.position.x, double(x[i].y) - st.position.y,
                                      double(x[i].z) - st.position.z};
-                const double da[3] = {(double(w[i].x) - before[i].x) * vol, (double(w[i].y) - before[i].y) * vol,
+                const double da[3] = {(double(w[i].x) - before[i].x) * vol,
+                                      (double(w[i].y) - before[i].y) * vol,
                                       (double(w[i].z) - before[i].z) * vol};
-                const double c[3] = {s[1] * da[2] - s[2] * da[1], s[2] * da[0] - s[0] * da[2], s[0] * da[1] - s[1] * da[0]};
-                const double cc[3] = {s[1] * c[2] - s[2] * c[1], s[2] * c[0] - s[0] * c[2], s[0] * c[1] - s[1] * c[0]};
+                const double c[3] = {s[1] * da[2] - s[2] * da[1], s[2] * da[0] - s[0] * da[2],
+                                     s[0] * da[1] - s[1] * da[0]};
+                const double cc[3] = {s[1] * c[2] - s[2] * c[1], s[2] * c[0] - s[0] * c[2],
+                                      s[0] * c[1] - s[1] * c[0]};
                 for (int a = 0; a < 3; ++a) {
                     I[a] += 0.5 * c[a];
                     A[a] += cc[a] / 3.0;
@@ -239,8 +244,8 @@ TEST(Bodies, VortonExchangeConservesImpulseAndAngularImpulse) {
             }
         }
         EXPECT_GT(active, 5);  // the body really went through the vortons
-        std::printf("VALIDATION case=vorton_exchange_%s max_relative_error=%.3g steps_in_contact=%d\n", ToString(shape),
-                    worst, active);
+        std::printf("VALIDATION case=vorton_exchange_%s max_relative_error=%.3g steps_in_contact=%d\n",
+                    ToString(shape), worst, active);
     }
 }
 
@@ -278,11 +283,14 @@ TEST(Bodies, TracerExchangeIsMinusTheirMomentumChange) {
         std::size_t moved = 0;
         const double m = double(set.ambientDensity) * set.tracerVolume;
         for (std::size_t i = 0; i < x.size(); ++i) {
-            const double dp[3] = {m * (double(v[i].x) - u[i].x), m * (double(v[i].y) - u[i].y), m * (double(v[i].z) - u[i].z)};
+            const double dp[3] = {m * (double(v[i].x) - u[i].x), m * (double(v[i].y) - u[i].y),
+                                  m * (double(v[i].z) - u[i].z)};
             if (dp[0] == 0 && dp[1] == 0 && dp[2] == 0) continue;
             ++moved;
-            const double s[3] = {double(x[i].x) - st.position.x, double(x[i].y) - st.position.y, double(x[i].z) - st.position.z};
-            const double c[3] = {s[1] * dp[2] - s[2] * dp[1], s[2] * dp[0] - s[0] * dp[2], s[0] * dp[1] - s[1] * dp[0]};
+            const double s[3] = {double(x[i].x) - st.position.x, double(x[i].y) - st.position.y,
+                                 double(x[i].z) - st.position.z};
+            const double c[3] = {s[1] * dp[2] - s[2] * dp[1], s[2] * dp[0] - s[0] * dp[2],
+                                 s[0] * dp[1] - s[1] * dp[0]};
             for (int k = 0; k < 3; ++k) {
                 P[k] += dp[k];
                 L[k] += c[k];
@@ -298,8 +306,9 @@ TEST(Bodies, TracerExchangeIsMinusTheirMomentumChange) {
             EXPECT_NEAR(jt[k], -P[k], 1e-6 * scale);
             EXPECT_NEAR(lt[k], -L[k], 1e-6 * scaleL);
         }
-        std::printf("VALIDATION case=tracer_exchange_%s impulse=[%.6g %.6g %.6g] minus_tracer_dp=[%.6g %.6g %.6g]\n",
-                    ToString(shape), jt.x, jt.y, jt.z, -P[0], -P[1], -P[2]);
+        std::printf(
+            "VALIDATION case=tracer_exchange_%s impulse=[%.6g %.6g %.6g] minus_tracer_dp=[%.6g %.6g %.6g]\n",
+            ToString(shape), jt.x, jt.y, jt.z, -P[0], -P[1], -P[2]);
         ExpectNothingInside(*a, "after the step");
     }
 }
@@ -334,7 +343,8 @@ TEST(Bodies, HeatBookkeeping) {
         double q = 0;
         float hottest = 0;
         for (std::size_t i = 0; i < t1.size(); ++i) {
-            q += double(set.ambientDensity) * cp * 4.0 / 3.0 * kPi * double(r[i]) * r[i] * r[i] * (double(t1[i]) - t0[i]);
+            q += double(set.ambientDensity) * cp * 4.0 / 3.0 * kPi * double(r[i]) * r[i] * r[i] *
+                 (double(t1[i]) - t0[i]);
             hottest = std::max(hottest, t1[i]);
         }
         EXPECT_NEAR(imp.heat, q, 1e-9 * std::fabs(q) + 1e-12);
@@ -351,7 +361,8 @@ TEST(Bodies, HeatBookkeeping) {
 // is inside; in the first step of a dynamic body in empty fluid v = g (m - rho0 V) / m dt exactly.
 TEST(Bodies, ParticlesPushedOutAndFirstStepBuoyancy) {
     Settings set = QuietSettings();
-    auto sim = test::MakeSim(set, Slab({-1, -1, -1}, {1, 1, 1}, 2000, 1.0f), Tracers({-1, -1, -1}, {1, 1, 1}, 8000));
+    auto sim =
+        test::MakeSim(set, Slab({-1, -1, -1}, {1, 1, 1}, 2000, 1.0f), Tracers({-1, -1, -1}, {1, 1, 1}, 8000));
     BodyDesc s;
     s.position = {-0.4f, 0, 0};
     s.radius = 0.3f;
@@ -432,7 +443,7 @@ TEST(Bodies, KinematicMovesWithItsVelocityFixedStays) {
     sim->GetBodyState(hf, &sf);
     EXPECT_EQ(sk.position, (Vec3{0.1f, 0.2f, 0.3f}));
     EXPECT_EQ(sk.velocity, (Vec3{1, 2, 3}));  // never changed by the fluid
-    EXPECT_GT(sk.orientation.z, 0.2f);       // rotated by 5 rad/s * 0.1 s about z
+    EXPECT_GT(sk.orientation.z, 0.2f);        // rotated by 5 rad/s * 0.1 s about z
     EXPECT_EQ(sf.position, (Vec3{0.5f, 0, 0}));
     EXPECT_EQ(sf.orientation.w, 1.0f);
     EXPECT_EQ(sf.angularVelocity, (Vec3{0, 0, 5}));
@@ -470,8 +481,8 @@ TEST(Bodies, SceneFileBodiesAndErrors) {
         EXPECT_NE(st.message.find(b.second), std::string::npos) << st.message;
     }
     // Every body scene parses, creates its bodies and derives the tracer volume from its boxes.
-    for (const char* name : {"projectile", "projectile-spiral", "spinning-sphere", "sphere-in-tube", "flow-past-ball",
-                             "stratified-ball", "hot-ball", "fire-lifts-ball"}) {
+    for (const char* name : {"projectile", "projectile-spiral", "spinning-sphere", "sphere-in-tube",
+                             "flow-past-ball", "stratified-ball", "hot-ball", "fire-lifts-ball"}) {
         io::Scene s;
         st = io::LoadScene(name, &s);
         ASSERT_TRUE(st.ok()) << st.message;
@@ -486,8 +497,8 @@ TEST(Bodies, SceneFileBodiesAndErrors) {
 
 TEST(Bodies, StatsLineReportsBodies) {
     const std::string stats = "/tmp/vorton_test_bodies_" + std::to_string(::getpid()) + ".jsonl";
-    const test::CliResult r =
-        test::RunCli("--scene projectile --steps 5 --vortons 300 --tracers 2000 --no-render --quiet --stats " + stats);
+    const test::CliResult r = test::RunCli(
+        "--scene projectile --steps 5 --vortons 300 --tracers 2000 --no-render --quiet --stats " + stats);
     if (r.exitCode == -1) GTEST_SKIP() << "vorton-demo not built";
     ASSERT_EQ(r.exitCode, 0) << r.err;
     std::ifstream f(stats);
@@ -499,7 +510,7 @@ TEST(Bodies, StatsLineReportsBodies) {
     }
     std::remove(stats.c_str());
     EXPECT_EQ(lines, 5);
-    for (const char* key : {"\"bodies\":[{\"id\":1", "\"position\":[", "\"velocity\":[", "\"angular_velocity\":[",
-                            "\"impulse\":[", "\"angular_impulse\":["})
+    for (const char* key : {"\"bodies\":[{\"id\":1", "\"position\":[", "\"velocity\":[",
+                            "\"angular_velocity\":[", "\"impulse\":[", "\"angular_impulse\":["})
         EXPECT_NE(last.find(key), std::string::npos) << key << " in " << last;
 }

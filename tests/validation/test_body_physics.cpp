@@ -44,7 +44,9 @@ Settings Quiet(int threads = 2) {
     return s;
 }
 
-double Norm(Vec3 v) { return std::sqrt(double(v.x) * v.x + double(v.y) * v.y + double(v.z) * v.z); }
+double Norm(Vec3 v) {
+    return std::sqrt(double(v.x) * v.x + double(v.y) * v.y + double(v.z) * v.z);
+}
 
 // Minimum over bodies and particles of |x - c| - R (spheres), in double.
 double MinClearance(const Simulation& sim) {
@@ -76,18 +78,23 @@ void NothingInsideOverRun(const std::string& name, long vortons, long tracers, i
         // Strictly outside: centres are kept at least a clearance (1e-4 R) beyond the surface.
         ASSERT_GT(c, 0.0) << name << ": a particle centre is inside the body after step " << k + 1;
         worst = std::min(worst, c);
-        for (const BodyInfo& b : sim->Bodies()) contacts += b.impulse.vortonContacts + b.impulse.tracerContacts;
+        for (const BodyInfo& b : sim->Bodies())
+            contacts += b.impulse.vortonContacts + b.impulse.tracerContacts;
     }
     EXPECT_GT(contacts, 10u) << "the run must actually push particles";
-    std::printf("VALIDATION case=%s_nothing_inside steps=%d min_clearance=%.3g contacts=%llu\n", name.c_str(), steps,
-                worst, static_cast<unsigned long long>(contacts));
+    std::printf("VALIDATION case=%s_nothing_inside steps=%d min_clearance=%.3g contacts=%llu\n", name.c_str(),
+                steps, worst, static_cast<unsigned long long>(contacts));
 }
 
 }  // namespace
 
-TEST(BodyPhysics, NoParticleInsideOverTheProjectileRun) { NothingInsideOverRun("projectile", 1000, 6000, 150); }
+TEST(BodyPhysics, NoParticleInsideOverTheProjectileRun) {
+    NothingInsideOverRun("projectile", 1000, 6000, 150);
+}
 
-TEST(BodyPhysics, NoParticleInsideOverTheFlowPastBallRun) { NothingInsideOverRun("flow-past-ball", -1, -1, 150); }
+TEST(BodyPhysics, NoParticleInsideOverTheFlowPastBallRun) {
+    NothingInsideOverRun("flow-past-ball", -1, -1, 150);
+}
 
 // A dense ball (15x the fluid) shot through still fluid slows down at every step. The drag coefficient
 // C_d = 2 m |dv/dt| / (rho0 A v^2) is printed.
@@ -108,7 +115,7 @@ TEST(BodyPhysics, ProjectileSlowsMonotonicallyThroughStillFluid) {
         BodyState s;
         sim->GetBodyState(h, &s);
         const double v = Norm(s.velocity);
-        if (s.position.x > 2.7f) break;  // leaving the fluid box
+        if (s.position.x > 2.7f) break;          // leaving the fluid box
         EXPECT_LT(v, prev) << "step " << k + 1;  // drag: strictly slower every step
         const double vm = 0.5 * (v + prev);
         cdSum += 2.0 * b.mass * (prev - v) / dt / (1.0 * kPi * b.radius * b.radius * vm * vm);
@@ -122,7 +129,8 @@ TEST(BodyPhysics, ProjectileSlowsMonotonicallyThroughStillFluid) {
     // factor 8 either side of 1 (measured 2.1 here and 1.2 in flow past a fixed ball).
     EXPECT_GT(cd, 0.125);
     EXPECT_LT(cd, 8.0);
-    std::printf("VALIDATION case=projectile_drag measured_cd=%.3f steps=%d final_speed=%.3f (from 4)\n", cd, n, prev);
+    std::printf("VALIDATION case=projectile_drag measured_cd=%.3f steps=%d final_speed=%.3f (from 4)\n", cd,
+                n, prev);
 }
 
 namespace {
@@ -153,16 +161,18 @@ double ShotDeflection(float spinZ, Vec3* finalVelocity) {
 // symmetric) and the deflection exceeds 5x that of the spin-free shot (the noise of the random seeds).
 TEST(BodyPhysics, TransverseSpinDeflectsInTheMagnusDirection) {
     Vec3 vp, vm, v0;
-    const double yp = ShotDeflection(20.0f, &vp), ym = ShotDeflection(-20.0f, &vm), y0 = ShotDeflection(0.0f, &v0);
+    const double yp = ShotDeflection(20.0f, &vp), ym = ShotDeflection(-20.0f, &vm),
+                 y0 = ShotDeflection(0.0f, &v0);
     EXPECT_GT(yp, 0.0);
     EXPECT_LT(ym, 0.0);
     EXPECT_GT(yp - ym, 10.0 * std::fabs(y0));
     EXPECT_NEAR(yp, -ym, 0.3 * (yp - ym) / 2);
     EXPECT_GT(vp.y, 0.0f);
     EXPECT_LT(vm.y, 0.0f);
-    std::printf("VALIDATION case=magnus_deflection spin=+-20rad/s v0=4m/s t=0.75s y_plus=%.4f y_minus=%.4f "
-                "y_nospin=%.4f vy_plus=%.4f vy_minus=%.4f\n",
-                yp, ym, y0, vp.y, vm.y);
+    std::printf(
+        "VALIDATION case=magnus_deflection spin=+-20rad/s v0=4m/s t=0.75s y_plus=%.4f y_minus=%.4f "
+        "y_nospin=%.4f vy_plus=%.4f vy_minus=%.4f\n",
+        yp, ym, y0, vp.y, vm.y);
 }
 
 // A fixed sphere spinning about +z in still fluid: the fluid next to it (tracers within 1.5 vorton radii of
@@ -197,8 +207,10 @@ TEST(BodyPhysics, SpinningFixedSphereSwirlsTheFluidInItsSense) {
     EXPECT_GT(swirl, 0.1);
     EXPECT_LT(swirl, 1.0);
     EXPECT_LT(lz, 0.0);  // the fluid brakes the spin
-    std::printf("VALIDATION case=spinning_sphere_swirl shell_speed_over_surface_speed=%.3f body_angular_impulse_z=%.4g\n",
-                swirl, lz);
+    std::printf(
+        "VALIDATION case=spinning_sphere_swirl shell_speed_over_surface_speed=%.3f "
+        "body_angular_impulse_z=%.4g\n",
+        swirl, lz);
 }
 
 // Heavy ball sinks, light ball rises: F = g (m - rho0 V) with the fluid at rest. Each step moves it further
@@ -287,8 +299,8 @@ TEST(BodyPhysics, NeutralBallStaysInItsLayerOfAStratifiedFluid) {
         ASSERT_LT(st.position.z, z0 + 0.02f) << "above the band at step " << k + 1;
     }
     EXPECT_LT(lo, 0.58);  // it left the light layer (lower interface 0.6) for the middle one (measured 0.53)
-    std::printf("VALIDATION case=stratified_neutral_ball z0=%.2f band=[-0.90,%.2f] visited=[%.3f,%.3f]\n", z0, z0 + 0.02,
-                lo, hi);
+    std::printf("VALIDATION case=stratified_neutral_ball z0=%.2f band=[-0.90,%.2f] visited=[%.3f,%.3f]\n", z0,
+                z0 + 0.02, lo, hi);
 }
 
 // The host drives a kinematic ball along the trajectory of a dynamic one, the way a game engine that owns
@@ -337,22 +349,27 @@ TEST(BodyPhysics, KinematicBodyFeelsTheReactionAndMatchesTheDynamicOne) {
         BodyState d1, k1;
         dyn->GetBodyState(hd, &d1);
         kin->GetBodyState(hk, &k1);
-        EXPECT_LT(Norm(d1.position - k1.position), 1e-5) << "same pose at the end of the step (float round-off)";
+        EXPECT_LT(Norm(d1.position - k1.position), 1e-5)
+            << "same pose at the end of the step (float round-off)";
         travel += Norm(d1.position - d0.position);
         double s2 = 0;
         std::size_t n = 0;
         for (const auto& pair : {std::make_pair(dyn->VortonPositions(), kin->VortonPositions()),
                                  std::make_pair(dyn->TracerPositions(), kin->TracerPositions())})
-            for (std::size_t i = 0; i < pair.first.size(); ++i, ++n) s2 += std::pow(Norm(pair.first[i] - pair.second[i]), 2);
+            for (std::size_t i = 0; i < pair.first.size(); ++i, ++n)
+                s2 += std::pow(Norm(pair.first[i] - pair.second[i]), 2);
         rms = std::sqrt(s2 / double(n));
     }
     dyn->GetBodyState(hd, &end);
     const Vec3 dp = (end.velocity - start.velocity) * b.mass;
     EXPECT_LT(Dot(sumK, start.velocity), 0.0f) << "the reaction brakes the host's body";
     EXPECT_LT(Norm(sumK - sumD), 0.1 * Norm(sumD));
-    EXPECT_LT(Norm(sumD - dp), 1e-3 * Norm(dp) + 1e-6) << "the dynamic ball's impulses are its momentum change";
+    EXPECT_LT(Norm(sumD - dp), 1e-3 * Norm(dp) + 1e-6)
+        << "the dynamic ball's impulses are its momentum change";
     EXPECT_LT(rms, 0.03 * travel);
-    std::printf("VALIDATION case=kinematic_vs_dynamic impulse_kinematic=[%.4f %.4f %.4f] impulse_dynamic=[%.4f %.4f %.4f] "
-                "rms_particle_diff=%.3g travel=%.3f\n",
-                sumK.x, sumK.y, sumK.z, sumD.x, sumD.y, sumD.z, rms, travel);
+    std::printf(
+        "VALIDATION case=kinematic_vs_dynamic impulse_kinematic=[%.4f %.4f %.4f] impulse_dynamic=[%.4f %.4f "
+        "%.4f] "
+        "rms_particle_diff=%.3g travel=%.3f\n",
+        sumK.x, sumK.y, sumK.z, sumD.x, sumD.y, sumD.z, rms, travel);
 }
