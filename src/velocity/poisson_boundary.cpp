@@ -35,23 +35,26 @@ void FreeSpacePotential::Build(const SourceSet& src, const UniformGrid& grid) {
     const std::size_t leaves = std::size_t(leaf[0]) * leaf[1] * leaf[2];
 
     // Stable counting sort of the sources by leaf block (source order inside a leaf).
+    // Leaf of each source in parallel (each writes its own entry), then the serial stable count/scatter.
     mLeafOf.resize(n);
     mStart.assign(leaves + 1, 0);
-    for (std::size_t p = 0; p < n; ++p) {
-        const float pos[3] = {src.x[p], src.y[p], src.z[p]};
-        std::size_t id = 0, stride = 1;
-        for (int a = 0; a < 3; ++a) {
-            int i = 0;
-            if (leaf[a] > 1) {
-                const double t = (double(pos[a]) - double(grid.min[a])) / mBlockSize[a];
-                i = int(std::clamp(std::floor(t), 0.0, double(leaf[a] - 1)));
+    ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
+        for (std::size_t p = b; p < e; ++p) {
+            const float pos[3] = {src.x[p], src.y[p], src.z[p]};
+            std::size_t id = 0, stride = 1;
+            for (int a = 0; a < 3; ++a) {
+                int i = 0;
+                if (leaf[a] > 1) {
+                    const double t = (double(pos[a]) - double(grid.min[a])) / mBlockSize[a];
+                    i = int(std::clamp(std::floor(t), 0.0, double(leaf[a] - 1)));
+                }
+                id += std::size_t(i) * stride;
+                stride *= std::size_t(leaf[a]);
             }
-            id += std::size_t(i) * stride;
-            stride *= std::size_t(leaf[a]);
+            mLeafOf[p] = std::uint32_t(id);
         }
-        mLeafOf[p] = std::uint32_t(id);
-        ++mStart[id + 1];
-    }
+    });
+    for (std::size_t p = 0; p < n; ++p) ++mStart[mLeafOf[p] + 1];
     for (std::size_t l = 0; l < leaves; ++l) mStart[l + 1] += mStart[l];
     mFill.assign(mStart.begin(), mStart.end() - 1);
     mOrder.resize(n);
