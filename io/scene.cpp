@@ -159,7 +159,9 @@ void ParseSimulation(const json& j, Scene* scene) {
     s.gravity = o.Vector("gravity", s.gravity);
     s.ambientDensity = float(o.Number("ambient_density", s.ambientDensity, 1e-12, kBig));
     s.ambientTemperature = float(o.Number("ambient_temperature", s.ambientTemperature, 1e-6, kBig));
+    const bool heatGiven = o.Has("heat");
     s.heat = o.Bool("heat", s.heat);
+    const bool heatAsked = s.heat;
     s.diffusivity = float(o.Number("diffusivity", s.diffusivity, 0, kBig));
     if (const json* b = o.Get("buoyancy")) {
         // "buoyancy": gain (number) or true/false. Buoyancy needs temperature, so it enables heat.
@@ -174,6 +176,9 @@ void ParseSimulation(const json& j, Scene* scene) {
         if (s.buoyancy) s.heat = true;
     }
     if (const json* c = o.Get("combustion")) ParseCombustion(*c, "$.simulation.combustion", &s);
+    // Buoyancy and combustion switch heat on; an explicit "heat": false contradicts them (never silently).
+    if (heatGiven && !heatAsked && s.heat)
+        Fail("$.simulation.heat", "false contradicts buoyancy/combustion, which need the temperature channel");
     s.threads = int(o.Int("threads", s.threads, 0, 256));
     s.maxVortons = std::uint32_t(o.Int("max_vortons", s.maxVortons, 0, 1L << 30));
     s.maxTracers = std::uint32_t(o.Int("max_tracers", s.maxTracers, 0, 1L << 30));

@@ -117,8 +117,11 @@ public:
     /// All bodies in id order (shape, pose, last impulse), for rendering. Valid until the next mutating call.
     Span<const BodyInfo> Bodies() const;
 
-    /// Advances by dt seconds (dt > 0, finite). Never throws; a non-finite state is reported, not kept
-    /// silently: the status names the step and the stage that produced it.
+    /// Advances by dt seconds (dt > 0, finite; with Settings::adaptiveSubsteps split into StepStatus::substeps
+    /// equal sub-steps). Never throws. A non-finite value is reported as NonFinite naming the step, sub-step
+    /// and stage where it appeared, not propagated: the state stays as that stage left it (for inspection),
+    /// and further steps return the same error until RestoreSnapshot replaces the state. Out of memory
+    /// mid-step is reported the same way (CapacityReached).
     StepStatus Step(float dt);
 
     const Settings& GetSettings() const;
@@ -149,7 +152,7 @@ public:
     /// Saves the complete state (everything that influences future steps: vortons and their channels,
     /// tracers with ages and scalars, bodies, emitters with carry-over and counters, step, time, jerk
     /// history) as a versioned binary snapshot into *out (replaced; vorton/snapshot.h, docs/robustness.md).
-    /// NonFinite when a failed step left the state non-finite.
+    /// NonFinite (CapacityReached) when a failed step left the state non-finite (inconsistent).
     Status SaveSnapshot(std::vector<std::uint8_t>* out) const;
     /// Replaces the whole state by a snapshot saved from a simulation with the same settings (the thread
     /// count may differ); stepping on is bit-identical to the uninterrupted run. All or nothing: a truncated,

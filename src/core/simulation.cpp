@@ -177,84 +177,94 @@ StepStatus Simulation::Step(float dt) {
         result.status = Status::Invalid("dt = " + Num(dt) + ": must be finite and > 0");
         return result;
     }
-    // A failed step left non-finite values in the state: refuse to compute with them (no stage ever sees a
-    // NaN input) until RestoreSnapshot replaces the state.
+    // A failed step left non-finite values (or, out of memory, inconsistent arrays) in the state: refuse to
+    // compute with them (no stage ever sees a NaN input) until RestoreSnapshot replaces the state.
     if (!s.failed.ok()) {
-        result.status = {StatusCode::NonFinite, "the state is non-finite since an earlier step (" + s.failed.message +
-                                                    "); restore a snapshot to continue"};
+        result.status = {s.failed.code, "the state is unusable since an earlier step (" + s.failed.message +
+                                            "); restore a snapshot to continue"};
         return result;
     }
     s.times = PhaseTimes{};
     detail::ScopedFpEnv fpEnv;  // the calling thread computes under the same environment as the workers
-    s.arena->execute([&] {
-        const Settings& set = s.settings;
-        int sub = 0, subs = 1;
-        auto stage = [&](const char* name, unsigned groups) {
-            if (result.ok()) result.status = CheckFinite(s, groups, name, sub, subs);
-            return result.ok();
-        };
-        // 3-5. Physics stages in pipeline order (src/physics). A disabled stage is skipped entirely: no
-        // time, no buffers (pay for what you use).
-        auto physics = [&](bool enabled, int phase, const char* name, auto&& run) {
-            if (!enabled) return true;
-            detail::PhaseTimer timer;
-            run();
-            s.times.ms[phase] += timer.Lap();
-            return stage(name, detail::kCheckStrength);
-        };
-        // 1-2. Grid, mollification and velocity from vorticity at vortons, nodes and tracers.
-        detail::EvaluateVelocity(s, s.pos, &s.tracerPos, &s.vel, &s.tracerVel);
-        if (!stage("velocity", detail::kCheckMotion | detail::kCheckTracers)) return;
-        // Adaptive sub-stepping (core/substeps.h): stages 1-7 run subs times with dt / subs; the first
-        // sub-step reuses the evaluation above. Jerk, emission and tracer scalars run once per step with dt.
-        if (set.adaptiveSubsteps) subs = detail::EstimateSubsteps(s, dt).substeps;
-        result.substeps = subs;
-        const float h = subs == 1 ? dt : dt / float(subs);
-        std::vector<BodyImpulse> impulses;  // summed over sub-steps (only when split)
-        if (subs > 1) impulses.resize(s.bodies.size());
-        for (sub = 0; sub < subs; ++sub) {
-            if (sub > 0) {
-                detail::EvaluateVelocity(s, s.pos, &s.tracerPos, &s.vel, &s.tracerVel);
-                if (!stage("velocity", detail::kCheckMotion | detail::kCheckTracers)) return;
+    // Out of memory in the middle of a step (an emitter asking for more particles than the machine holds)
+    // leaves arrays of different lengths: reported, and the state refused like a non-finite one (the library
+    // never throws).
+    try {
+        s.arena->execute([&] {
+            const Settings& set = s.settings;
+            int sub = 0, subs = 1;
+            auto stage = [&](const char* name, unsigned groups) {
+                if (result.ok()) result.status = CheckFinite(s, groups, name, sub, subs);
+                return result.ok();
+            };
+            // 3-5. Physics stages in pipeline order (src/physics). A disabled stage is skipped entirely: no
+            // time, no buffers (pay for what you use).
+            auto physics = [&](bool enabled, int phase, const char* name, auto&& run) {
+                if (!enabled) return true;
+                detail::PhaseTimer timer;
+                run();
+                s.times.ms[phase] += timer.Lap();
+                return stage(name, detail::kCheckStrength);
+            };
+            // 1-2. Grid, mollification and velocity from vorticity at vortons, nodes and tracers.
+            detail::EvaluateVelocity(s, s.pos, &s.tracerPos, &s.vel, &s.tracerVel);
+            if (!stage("velocity", detail::kCheckMotion | detail::kCheckTracers)) return;
+            // Adaptive sub-stepping (core/substeps.h): stages 1-7 run subs times with dt / subs; the first
+            // sub-step reuses the evaluation above. Jerk, emission and tracer scalars run once per step with dt.
+            if (set.adaptiveSubsteps) subs = detail::EstimateSubsteps(s, dt).substeps;
+            result.substeps = subs;
+            const float h = subs == 1 ? dt : dt / float(subs);
+            std::vector<BodyImpulse> impulses;  // summed over sub-steps (only when split)
+            if (subs > 1) impulses.resize(s.bodies.size());
+            for (sub = 0; sub < subs; ++sub) {
+                if (sub > 0) {
+                    detail::EvaluateVelocity(s, s.pos, &s.tracerPos, &s.vel, &s.tracerVel);
+                    if (!stage("velocity", detail::kCheckMotion | detail::kCheckTracers)) return;
+                }
+                if (!physics(set.stretching, kPhaseStretching, "stretching", [&] { detail::Stretch(s, h); })) return;
+                if (!physics(set.buoyancy && set.buoyancyGain != 0.0f, kPhaseBaroclinic, "baroclinic",
+                             [&] { detail::Baroclinic(s, h); }))
+                    return;
+                if (!physics(set.combustion, kPhaseCombustion, "combustion", [&] { detail::Combust(s, h); })) return;
+                const bool pse = set.viscosity > 0.0f;
+                if (!physics(pse, kPhasePse, "pse", [&] { detail::DiffuseVorticity(s, h); })) return;
+                if (!physics(set.heat && set.diffusivity > 0.0f, kPhaseHeat, "heat", [&] { detail::DiffuseHeat(s, h, pse); }))
+                    return;
+                // 6. Advection of vortons and tracers.
+                detail::Advect(s, h);
+                if (!stage("advection", detail::kCheckMotion | detail::kCheckTracers)) return;
+                // 7. Fluid-body interaction, then body update (src/bodies; timed as kPhaseBodies inside).
+                if (s.bodies.empty()) continue;
+                result.status = detail::StepBodies(s, h);
+                if (!stage("bodies", detail::kCheckAll & ~(detail::kCheckAges | detail::kCheckScalars))) return;
+                for (std::size_t b = 0; b < impulses.size(); ++b) {
+                    const BodyImpulse& i = s.bodies[b].impulse;
+                    BodyImpulse& acc = impulses[b];
+                    acc.linear = acc.linear + i.linear;
+                    acc.angular = acc.angular + i.angular;
+                    acc.linearFromVortons = acc.linearFromVortons + i.linearFromVortons;
+                    acc.angularFromVortons = acc.angularFromVortons + i.angularFromVortons;
+                    acc.heat += i.heat;
+                    acc.vortonContacts += i.vortonContacts;
+                    acc.tracerContacts += i.tracerContacts;
+                }
             }
-            if (!physics(set.stretching, kPhaseStretching, "stretching", [&] { detail::Stretch(s, h); })) return;
-            if (!physics(set.buoyancy && set.buoyancyGain != 0.0f, kPhaseBaroclinic, "baroclinic",
-                         [&] { detail::Baroclinic(s, h); }))
-                return;
-            if (!physics(set.combustion, kPhaseCombustion, "combustion", [&] { detail::Combust(s, h); })) return;
-            const bool pse = set.viscosity > 0.0f;
-            if (!physics(pse, kPhasePse, "pse", [&] { detail::DiffuseVorticity(s, h); })) return;
-            if (!physics(set.heat && set.diffusivity > 0.0f, kPhaseHeat, "heat", [&] { detail::DiffuseHeat(s, h, pse); }))
-                return;
-            // 6. Advection of vortons and tracers.
-            detail::Advect(s, h);
-            if (!stage("advection", detail::kCheckMotion | detail::kCheckTracers)) return;
-            // 7. Fluid-body interaction, then body update (src/bodies; timed as kPhaseBodies inside).
-            if (s.bodies.empty()) continue;
-            result.status = detail::StepBodies(s, h);
-            if (!stage("bodies", detail::kCheckAll & ~(detail::kCheckAges | detail::kCheckScalars))) return;
-            for (std::size_t b = 0; b < impulses.size(); ++b) {
-                const BodyImpulse& i = s.bodies[b].impulse;
-                BodyImpulse& acc = impulses[b];
-                acc.linear = acc.linear + i.linear;
-                acc.angular = acc.angular + i.angular;
-                acc.linearFromVortons = acc.linearFromVortons + i.linearFromVortons;
-                acc.angularFromVortons = acc.angularFromVortons + i.angularFromVortons;
-                acc.heat += i.heat;
-                acc.vortonContacts += i.vortonContacts;
-                acc.tracerContacts += i.tracerContacts;
-            }
-        }
-        for (std::size_t b = 0; b < impulses.size(); ++b) s.bodies[b].impulse = impulses[b];
-        // Jerk metric from the new positions (SPEC §8).
-        detail::UpdateJerk(s, dt);
-        // 8. Emit and kill particles (particles/emitters.h), then sample the tracer scalars for rendering.
-        detail::PhaseTimer emitTimer;
-        detail::EmitAndKill(s, dt, &result.capacityReached);
-        detail::SampleTracerScalars(s);
-        s.times.ms[kPhaseEmit] += emitTimer.Lap();
-        if (!stage("emit", detail::kCheckAll)) return;
-    });
+            for (std::size_t b = 0; b < impulses.size(); ++b) s.bodies[b].impulse = impulses[b];
+            // Jerk metric from the new positions (SPEC §8).
+            detail::UpdateJerk(s, dt);
+            // 8. Emit and kill particles (particles/emitters.h), then sample the tracer scalars for rendering.
+            detail::PhaseTimer emitTimer;
+            detail::EmitAndKill(s, dt, &result.capacityReached);
+            detail::SampleTracerScalars(s);
+            s.times.ms[kPhaseEmit] += emitTimer.Lap();
+            if (!stage("emit", detail::kCheckAll)) return;
+        });
+    } catch (const std::bad_alloc&) {
+        result.status = {StatusCode::CapacityReached, "out of memory at step " + std::to_string(s.step + 1) +
+                                                          " (" + std::to_string(s.pos.size()) + " vortons, " +
+                                                          std::to_string(s.tracerPos.size()) + " tracers)"};
+        s.failed = result.status;
+    }
     if (result.status.code == StatusCode::NonFinite) s.failed = result.status;
     s.step += 1;
     s.time += dt;

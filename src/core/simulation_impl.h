@@ -100,9 +100,9 @@ struct Simulation::Impl {
 
     std::uint64_t step = 0;
     double time = 0.0;
-    /// NonFinite status of the step that left non-finite values in the state (Ok while the state is finite);
-    /// Step refuses to run until RestoreSnapshot replaces the state (src/core/snapshot.cpp). Every field
-    /// that influences future steps must also be saved by the snapshot (src/core/snapshot.cpp).
+    /// Status of the step that left the state unusable (NonFinite values, or CapacityReached: out of memory
+    /// mid-step); Ok while the state is sound. Step refuses to run until RestoreSnapshot replaces the state.
+    /// Every field that influences future steps must also be saved by the snapshot (src/core/snapshot.cpp).
     Status failed;
 
     VelocityContext velocity;

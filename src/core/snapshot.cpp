@@ -299,7 +299,7 @@ Status Simulation::SaveSnapshot(std::vector<std::uint8_t>* out) const {
     const Impl& s = *mImpl;
     if (!out) return Status::Invalid("snapshot: null output buffer");
     if (!s.failed.ok())
-        return {StatusCode::NonFinite, "snapshot: the state is non-finite (" + s.failed.message + "); nothing to save"};
+        return {s.failed.code, "snapshot: the state is unusable (" + s.failed.message + "); nothing to save"};
     Writer w;
     w.out.assign(kHeaderSize, 0);
     const std::vector<Field> fields = SettingsFields(s.settings);

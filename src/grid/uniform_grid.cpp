@@ -3,6 +3,7 @@
 #include "grid/uniform_grid.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 
 #include "core/parallel.h"
@@ -17,14 +18,13 @@ int NextPow2(double x) {
     return n;
 }
 
-// Robust bounds along one axis: the box spanned by the 1 % and 99 % quantiles, widened by 4x its width
-// on both sides. Everything inside counts; a stray particle 1e6 units away does not.
-void RobustRange(std::vector<float>& scratch, float* lo, float* hi) {
+// Robust allowed range along one axis: the box spanned by the 1 % and 99 % quantiles, widened by 4x its
+// width on both sides; everything for fewer than 64 values. A stray particle 1e6 units away is outside.
+void AllowedRange(std::vector<float>& scratch, float* allowLo, float* allowHi) {
     const std::size_t n = scratch.size();
     if (n < 64) {
-        auto mm = std::minmax_element(scratch.begin(), scratch.end());
-        *lo = *mm.first;
-        *hi = *mm.second;
+        *allowLo = -std::numeric_limits<float>::infinity();
+        *allowHi = std::numeric_limits<float>::infinity();
         return;
     }
     const std::size_t i0 = n / 100, i1 = n - 1 - n / 100;
@@ -33,15 +33,8 @@ void RobustRange(std::vector<float>& scratch, float* lo, float* hi) {
     std::nth_element(scratch.begin(), scratch.begin() + i1, scratch.end());
     const float q1 = scratch[i1];
     const float w = std::max(q1 - q0, 1e-6f * (std::fabs(q0) + std::fabs(q1)) + 1e-30f);
-    const float allowLo = q0 - 4.0f * w, allowHi = q1 + 4.0f * w;
-    float mn = q1, mx = q0;
-    for (float v : scratch)
-        if (v >= allowLo && v <= allowHi) {
-            mn = std::min(mn, v);
-            mx = std::max(mx, v);
-        }
-    *lo = mn;
-    *hi = mx;
+    *allowLo = q0 - 4.0f * w;
+    *allowHi = q1 + 4.0f * w;
 }
 
 }  // namespace
@@ -111,7 +104,7 @@ UniformGrid FitGrid(const Vec3Array& points, const Vec3Array* extra, std::size_t
     UniformGrid g;
     const std::size_t n = points.size() + (extra ? extra->size() : 0);
     if (n == 0) return g;
-    float lo[3], hi[3];
+    float lo[3], hi[3], allowLo[3], allowHi[3];
     std::vector<float> scratch;
     scratch.reserve(n);
     for (int a = 0; a < 3; ++a) {
@@ -120,7 +113,36 @@ UniformGrid FitGrid(const Vec3Array& points, const Vec3Array* extra, std::size_t
         scratch.clear();
         for (auto* v : axis)
             if (v) scratch.insert(scratch.end(), v->begin(), v->end());
-        RobustRange(scratch, &lo[a], &hi[a]);
+        AllowedRange(scratch, &allowLo[a], &allowHi[a]);
+    }
+    // The box of the bulk: the points inside the allowed range on every axis. (Per-axis bounds would keep
+    // an outlier's in-range coordinates: a vorton at (1e6, 0, 0) pinned the z range of a ring rising
+    // along z at z = 0, so the cells grew with the ring's travel and the mollification with them.)
+    auto bulk = [&](const Vec3Array& p, bool first) {
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            const float c[3] = {p.x[i], p.y[i], p.z[i]};
+            bool in = true;
+            for (int a = 0; a < 3; ++a) in = in && c[a] >= allowLo[a] && c[a] <= allowHi[a];
+            if (!in) continue;
+            for (int a = 0; a < 3; ++a) {
+                lo[a] = first ? c[a] : std::min(lo[a], c[a]);
+                hi[a] = first ? c[a] : std::max(hi[a], c[a]);
+            }
+            first = false;
+        }
+        return first;
+    };
+    bool none = bulk(points, true);
+    if (extra) none = bulk(*extra, none);
+    if (none) {
+        // Every point is outlying on some axis (cannot happen with >= 64 points per axis in one cloud, but
+        // keep a valid box): all of them.
+        for (int a = 0; a < 3; ++a) {
+            allowLo[a] = -std::numeric_limits<float>::infinity();
+            allowHi[a] = std::numeric_limits<float>::infinity();
+        }
+        none = bulk(points, true);
+        if (extra) bulk(*extra, none);
     }
     const float maxExtent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
     bool active[3];

@@ -376,7 +376,9 @@ void EmitAndKill(Simulation::Impl& s, float dt, bool* capacityReached) {
         CompactTracers(s, dead);
         changed = true;
     }
-    constexpr std::size_t kUnlimited = std::numeric_limits<std::size_t>::max();
+    // Without a capacity the 2^30 particles that 32-bit indices address are the limit: a huge rate * dt
+    // (any finite dt is accepted) must neither overflow the conversion below nor allocate without bound.
+    constexpr std::size_t kUnlimited = std::size_t(1) << 30;
     for (EmitterState& em : s.emitters) {
         const EmitterDesc& d = em.desc;
         if (d.period > 0.0f && std::fmod(s.time, double(d.period)) >= double(d.duty) * d.period)
@@ -384,15 +386,15 @@ void EmitAndKill(Simulation::Impl& s, float dt, bool* capacityReached) {
         em.carry += double(d.rate) * double(dt);
         const double whole = std::floor(em.carry);
         em.carry -= whole;
-        const std::size_t want = std::size_t(whole);
-        if (want == 0) continue;
+        if (!(whole >= 1.0)) continue;
         const bool vortons = d.type == EmitterType::Vorton;
         const std::size_t have = vortons ? s.pos.size() : s.tracerPos.size();
-        const std::uint32_t cap = vortons ? s.settings.maxVortons : s.settings.maxTracers;
-        const std::size_t room = cap == 0 ? kUnlimited : (have < cap ? cap - have : 0);
-        const std::size_t count = std::min(want, room);
+        const std::size_t cap = vortons ? s.settings.maxVortons : s.settings.maxTracers;
+        const std::size_t limit = cap == 0 ? kUnlimited : cap;
+        const std::size_t room = have < limit ? limit - have : 0;
+        const std::size_t count = whole < double(room) ? std::size_t(whole) : room;
         // A full simulation stops the emitter (the excess is dropped, not banked) until kills free room.
-        if (count < want) *capacityReached = true;
+        if (double(count) < whole) *capacityReached = true;
         if (count == 0) continue;
         if (vortons)
             EmitVortons(s, em, count, dt);

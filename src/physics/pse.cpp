@@ -182,6 +182,73 @@ void Exchange(const PsePartition& p, float sigma, float coef, std::vector<float>
     });
 }
 
+// max over vortons of Sum_q V_q eta_t(x_p - x_q) / sigma^3 (the diagonal of the exchange): the same
+// neighbour runs and SIMD block as Exchange, with sources 1 and targets 0, so acc = Sum V_q eta_t.
+// `ones` is scratch of n floats.
+float KernelSumMax(const PsePartition& p, float sigma, std::vector<float>& ones) {
+    const float inv2s2 = 1.0f / (2.0f * sigma * sigma);
+    const float cut = kPseCutoff * sigma;
+    const float invCut2 = 1.0f / (cut * cut);
+    ones.assign(p.order.size(), 1.0f);
+    const float* sf[1] = {ones.data()};
+    const float m = ReduceHalving<float>(
+        0, p.cellKey.size(), 8,
+        [&](std::size_t cb, std::size_t ce) {
+            alignas(64) float px[kLanes], py[kLanes], pz[kLanes];
+            alignas(64) float pf[3][kLanes] = {};
+            alignas(64) float acc[3][kLanes];
+            float best = 0.0f;
+            for (std::size_t c = cb; c < ce; ++c) {
+                const std::uint64_t key = p.cellKey[c];
+                const std::size_t tb = p.cellStart[c], te = p.cellStart[c + 1];
+                for (std::size_t t0 = tb; t0 < te; t0 += kLanes) {
+                    const std::size_t mm = std::min<std::size_t>(kLanes, te - t0);
+                    for (std::size_t k = 0; k < std::size_t(kLanes); ++k) {
+                        const std::size_t t = t0 + std::min(k, mm - 1);
+                        px[k] = p.x[t];
+                        py[k] = p.y[t];
+                        pz[k] = p.z[t];
+                        acc[0][k] = 0.0f;
+                    }
+                    for (int dk = -1; dk <= 1; ++dk)
+                        for (int dj = -1; dj <= 1; ++dj) {
+                            const std::int64_t off = std::int64_t(p.nx) * (dj + std::int64_t(p.ny) * dk);
+                            const auto first = std::lower_bound(p.cellKey.begin(), p.cellKey.end(),
+                                                                std::uint64_t(std::int64_t(key) + off - 1));
+                            const auto last = std::upper_bound(first, p.cellKey.end(),
+                                                               std::uint64_t(std::int64_t(key) + off + 1));
+                            if (first == last) continue;
+                            PseBlock1(p.x.data(), p.y.data(), p.z.data(), p.vol.data(), sf,
+                                      p.cellStart[std::size_t(first - p.cellKey.begin())],
+                                      p.cellStart[std::size_t(last - p.cellKey.begin())], px, py, pz, pf, inv2s2,
+                                      invCut2, acc);
+                        }
+                    for (std::size_t k = 0; k < mm; ++k) best = std::max(best, acc[0][k]);
+                }
+            }
+            return best;
+        },
+        [](float a, float b) { return std::max(a, b); });
+    return m / (sigma * sigma * sigma);
+}
+
+// Mass of the tapered kernel, Int (2 pi)^(-3/2) exp(-rho^2/2) (1 - rho^2/c^2)^2 d^3rho (composite Simpson).
+double PseMass(double c) {
+    const int n = 2048;
+    const double h = c / n;
+    double sum = 0.0;
+    for (int i = 0; i <= n; ++i) {
+        const double r = i * h, t = 1.0 - (r * r) / (c * c);
+        sum += r * r * std::exp(-0.5 * r * r) * t * t * (i == 0 || i == n ? 1.0 : (i % 2 ? 4.0 : 2.0));
+    }
+    return 4.0 * kPi * std::pow(2.0 * kPi, -1.5) * sum * h / 3.0;
+}
+
+// Bounded work per step: a huge dt (the API accepts any finite dt) would otherwise ask for millions of
+// exchange passes (a hang) and overflow the int conversion. Beyond the cap the exchange is under-resolved
+// and may become non-finite, which Simulation::Step reports.
+constexpr double kPseMaxSubsteps = 1024;
+
 // Snapshot of positions and volumes in sorted order.
 void SnapshotGeometry(const Simulation::Impl& sim, PsePartition* p) {
     const std::size_t n = p->order.size();
@@ -210,7 +277,14 @@ void DiffuseChannels(Simulation::Impl& sim, float dt, float diff, std::vector<fl
     const std::size_t n = p.order.size();
     const float sigma = ps.pseSigma;
     const double rate = 2.0 * diff / (double(sigma) * sigma);
-    const int sub = std::max(1, int(std::ceil(double(dt) * rate / kPseMaxStep)));
+    // Crowding: the explicit exchange is stable while its diagonal coef Sum_q V_q eta_pq stays near the
+    // lattice value (2 pi)^(3/2) mass sigma^3 that kPseMaxStep was chosen for. Vortons packed denser than a
+    // lattice (1000 at one point: ~100x) multiply it and the update overshoots with growing amplitude, so
+    // past 1.5x the sub-steps grow by that factor (vorton lattices measure about 1: unchanged there).
+    static const double kLatticeSum = std::pow(2.0 * kPi, 1.5) * PseMass(kPseCutoff);
+    const double crowd = double(KernelSumMax(p, sigma, p.delta[0])) / kLatticeSum;
+    const double want = std::ceil(double(dt) * rate * (crowd > 1.5 ? crowd : 1.0) / kPseMaxStep);
+    const int sub = want >= kPseMaxSubsteps ? int(kPseMaxSubsteps) : std::max(1, int(want));
     ps.pseSubsteps = sub;
     const double h = double(dt) / sub;
     // coef = h (2 kappa / (m sigma^2)) sigma^-3 (2 pi)^(-3/2): the tapered kernel's second moment m sigma^2
