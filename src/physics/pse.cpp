@@ -64,7 +64,8 @@ inline float ExpNeg(float x) {
 
 // Sources [b, e) of the sorted snapshot against 16 target lanes; acc[c][k] += V_q eta_t (f_q - f_p) with
 // the tapered kernel eta_t = exp(-d^2 / 2 sigma^2) (1 - d^2 / (c sigma)^2)^2 (normalisation in the caller).
-template <int C>
+// With S, also acc[C][k] += V_q eta_t (the exchange's diagonal, for the crowding check).
+template <int C, bool S = false>
 inline __attribute__((always_inline)) void PseBody(const float* __restrict sx, const float* __restrict sy,
                                                    const float* __restrict sz, const float* __restrict sv,
                                                    const float* const* sf, std::size_t b, std::size_t e,
@@ -72,9 +73,11 @@ inline __attribute__((always_inline)) void PseBody(const float* __restrict sx, c
                                                    const float* __restrict pz, const float (*pf)[kLanes],
                                                    float inv2s2, float invCut2, float (*acc)[kLanes]) {
     const float xmax = 0.5f * kPseCutoff * kPseCutoff;
-    float a[C][kLanes];
+    float a[C][kLanes], ws[kLanes];
     for (int c = 0; c < C; ++c)
         for (int k = 0; k < kLanes; ++k) a[c][k] = acc[c][k];
+    if constexpr (S)
+        for (int k = 0; k < kLanes; ++k) ws[k] = acc[C][k];
     for (std::size_t j = b; j < e; ++j) {
         const float xj = sx[j], yj = sy[j], zj = sz[j], vj = sv[j];
         float fj[C];
@@ -85,10 +88,13 @@ inline __attribute__((always_inline)) void PseBody(const float* __restrict sx, c
             const float t = 1.0f - d2 * invCut2;
             const float w = t > 0.0f ? vj * ExpNeg(std::min(d2 * inv2s2, xmax)) * (t * t) : 0.0f;
             for (int c = 0; c < C; ++c) a[c][k] += w * (fj[c] - pf[c][k]);
+            if constexpr (S) ws[k] += w;
         }
     }
     for (int c = 0; c < C; ++c)
         for (int k = 0; k < kLanes; ++k) acc[c][k] = a[c][k];
+    if constexpr (S)
+        for (int k = 0; k < kLanes; ++k) acc[C][k] = ws[k];
 }
 
 __attribute__((target_clones("avx512f", "avx2", "default"))) void PseBlock3(
@@ -103,6 +109,21 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void PseBlock1(
     std::size_t e, const float* px, const float* py, const float* pz, const float (*pf)[kLanes], float inv2s2,
     float invCut2, float (*acc)[kLanes]) {
     PseBody<1>(sx, sy, sz, sv, sf, b, e, px, py, pz, pf, inv2s2, invCut2, acc);
+}
+
+// The same with the kernel sum in acc[C] (first sub-step of a PSE only).
+__attribute__((target_clones("avx512f", "avx2", "default"))) void PseBlock3S(
+    const float* sx, const float* sy, const float* sz, const float* sv, const float* const* sf, std::size_t b,
+    std::size_t e, const float* px, const float* py, const float* pz, const float (*pf)[kLanes], float inv2s2,
+    float invCut2, float (*acc)[kLanes]) {
+    PseBody<3, true>(sx, sy, sz, sv, sf, b, e, px, py, pz, pf, inv2s2, invCut2, acc);
+}
+
+__attribute__((target_clones("avx512f", "avx2", "default"))) void PseBlock1S(
+    const float* sx, const float* sy, const float* sz, const float* sv, const float* const* sf, std::size_t b,
+    std::size_t e, const float* px, const float* py, const float* pz, const float (*pf)[kLanes], float inv2s2,
+    float invCut2, float (*acc)[kLanes]) {
+    PseBody<1, true>(sx, sy, sz, sv, sf, b, e, px, py, pz, pf, inv2s2, invCut2, acc);
 }
 
 // Stable LSD radix sort of (key, order) by key.
@@ -125,19 +146,23 @@ void RadixSort(PsePartition* p, int bits) {
     }
 }
 
-// One exchange pass over channels f (C = 1 or 3) of the sorted snapshot: out[c][slot] = coef * Sum.
+// One exchange pass over channels f (C = 1 or 3) of the sorted snapshot: out[c][slot] = coef * Sum. With
+// maxSum, also *maxSum = max over targets of Sum_q V_q eta_t / sigma^3 (same pass, one more add per pair;
+// max is exact in any order, so the value does not depend on the chunking).
 template <int C>
-void Exchange(const PsePartition& p, float sigma, float coef, std::vector<float>* out) {
+void Exchange(const PsePartition& p, float sigma, float coef, std::vector<float>* out, float* maxSum = nullptr) {
     const float inv2s2 = 1.0f / (2.0f * sigma * sigma);
     const float cut = kPseCutoff * sigma;
     const float invCut2 = 1.0f / (cut * cut);
     const std::size_t cells = p.cellKey.size();
     const float* sf[3] = {p.f[0].data(), C > 1 ? p.f[1].data() : nullptr, C > 2 ? p.f[2].data() : nullptr};
-    ParallelChunks(cells, 8, [&](std::size_t cb, std::size_t ce) {
+    const bool sum = maxSum != nullptr;
+    auto block = [&](std::size_t cb, std::size_t ce) {
         alignas(64) float px[kLanes], py[kLanes], pz[kLanes];
         alignas(64) float pf[3][kLanes];
-        alignas(64) float acc[3][kLanes];
+        alignas(64) float acc[4][kLanes];
         std::size_t runB[9], runE[9];
+        float best = 0.0f;
         for (std::size_t c = cb; c < ce; ++c) {
             // The 9 rows (dj, dk) of three cells i-1..i+1 each: one contiguous key range per row.
             const std::uint64_t key = p.cellKey[c];
@@ -166,70 +191,26 @@ void Exchange(const PsePartition& p, float sigma, float coef, std::vector<float>
                         pf[ch][k] = sf[ch][t];
                         acc[ch][k] = 0.0f;
                     }
+                    acc[C][k] = 0.0f;
                 }
                 for (int r = 0; r < runs; ++r) {
-                    if (C == 3)
-                        PseBlock3(p.x.data(), p.y.data(), p.z.data(), p.vol.data(), sf, runB[r], runE[r], px, py, pz,
-                                  pf, inv2s2, invCut2, acc);
-                    else
-                        PseBlock1(p.x.data(), p.y.data(), p.z.data(), p.vol.data(), sf, runB[r], runE[r], px, py, pz,
-                                  pf, inv2s2, invCut2, acc);
+                    auto run = C == 3 ? (sum ? PseBlock3S : PseBlock3) : (sum ? PseBlock1S : PseBlock1);
+                    run(p.x.data(), p.y.data(), p.z.data(), p.vol.data(), sf, runB[r], runE[r], px, py, pz, pf, inv2s2,
+                        invCut2, acc);
                 }
-                for (std::size_t k = 0; k < m; ++k)
+                for (std::size_t k = 0; k < m; ++k) {
                     for (int ch = 0; ch < C; ++ch) out[ch][t0 + k] = coef * acc[ch][k];
+                    best = std::max(best, acc[C][k]);
+                }
             }
         }
-    });
-}
-
-// max over vortons of Sum_q V_q eta_t(x_p - x_q) / sigma^3 (the diagonal of the exchange): the same
-// neighbour runs and SIMD block as Exchange, with sources 1 and targets 0, so acc = Sum V_q eta_t.
-// `ones` is scratch of n floats.
-float KernelSumMax(const PsePartition& p, float sigma, std::vector<float>& ones) {
-    const float inv2s2 = 1.0f / (2.0f * sigma * sigma);
-    const float cut = kPseCutoff * sigma;
-    const float invCut2 = 1.0f / (cut * cut);
-    ones.assign(p.order.size(), 1.0f);
-    const float* sf[1] = {ones.data()};
-    const float m = ReduceHalving<float>(
-        0, p.cellKey.size(), 8,
-        [&](std::size_t cb, std::size_t ce) {
-            alignas(64) float px[kLanes], py[kLanes], pz[kLanes];
-            alignas(64) float pf[3][kLanes] = {};
-            alignas(64) float acc[3][kLanes];
-            float best = 0.0f;
-            for (std::size_t c = cb; c < ce; ++c) {
-                const std::uint64_t key = p.cellKey[c];
-                const std::size_t tb = p.cellStart[c], te = p.cellStart[c + 1];
-                for (std::size_t t0 = tb; t0 < te; t0 += kLanes) {
-                    const std::size_t mm = std::min<std::size_t>(kLanes, te - t0);
-                    for (std::size_t k = 0; k < std::size_t(kLanes); ++k) {
-                        const std::size_t t = t0 + std::min(k, mm - 1);
-                        px[k] = p.x[t];
-                        py[k] = p.y[t];
-                        pz[k] = p.z[t];
-                        acc[0][k] = 0.0f;
-                    }
-                    for (int dk = -1; dk <= 1; ++dk)
-                        for (int dj = -1; dj <= 1; ++dj) {
-                            const std::int64_t off = std::int64_t(p.nx) * (dj + std::int64_t(p.ny) * dk);
-                            const auto first = std::lower_bound(p.cellKey.begin(), p.cellKey.end(),
-                                                                std::uint64_t(std::int64_t(key) + off - 1));
-                            const auto last = std::upper_bound(first, p.cellKey.end(),
-                                                               std::uint64_t(std::int64_t(key) + off + 1));
-                            if (first == last) continue;
-                            PseBlock1(p.x.data(), p.y.data(), p.z.data(), p.vol.data(), sf,
-                                      p.cellStart[std::size_t(first - p.cellKey.begin())],
-                                      p.cellStart[std::size_t(last - p.cellKey.begin())], px, py, pz, pf, inv2s2,
-                                      invCut2, acc);
-                        }
-                    for (std::size_t k = 0; k < mm; ++k) best = std::max(best, acc[0][k]);
-                }
-            }
-            return best;
-        },
-        [](float a, float b) { return std::max(a, b); });
-    return m / (sigma * sigma * sigma);
+        return best;
+    };
+    if (sum)
+        *maxSum = ReduceHalving<float>(0, cells, 8, block, [](float x, float y) { return std::max(x, y); }) /
+                  (sigma * sigma * sigma);
+    else
+        ParallelChunks(cells, 8, [&](std::size_t cb, std::size_t ce) { block(cb, ce); });
 }
 
 // Mass of the tapered kernel, Int (2 pi)^(-3/2) exp(-rho^2/2) (1 - rho^2/c^2)^2 d^3rho (composite Simpson).
@@ -280,17 +261,21 @@ void DiffuseChannels(Simulation::Impl& sim, float dt, float diff, std::vector<fl
     // Crowding: the explicit exchange is stable while its diagonal coef Sum_q V_q eta_pq stays near the
     // lattice value (2 pi)^(3/2) mass sigma^3 that kPseMaxStep was chosen for. Vortons packed denser than a
     // lattice (1000 at one point: ~100x) multiply it and the update overshoots with growing amplitude, so
-    // past 1.5x the sub-steps grow by that factor (vorton lattices measure about 1: unchanged there).
+    // past 1.5x the sub-steps grow by that factor (vorton lattices measure about 1: unchanged there). The
+    // first sub-step's exchange measures it; when it asks for more sub-steps, that pass is redone.
     static const double kLatticeSum = std::pow(2.0 * kPi, 1.5) * PseMass(kPseCutoff);
-    const double crowd = double(KernelSumMax(p, sigma, p.delta[0])) / kLatticeSum;
-    const double want = std::ceil(double(dt) * rate * (crowd > 1.5 ? crowd : 1.0) / kPseMaxStep);
-    const int sub = want >= kPseMaxSubsteps ? int(kPseMaxSubsteps) : std::max(1, int(want));
-    ps.pseSubsteps = sub;
-    const double h = double(dt) / sub;
+    auto substeps = [&](double crowd) {
+        const double want = std::ceil(double(dt) * rate * (crowd > 1.5 ? crowd : 1.0) / kPseMaxStep);
+        return want >= kPseMaxSubsteps ? int(kPseMaxSubsteps) : std::max(1, int(want));
+    };
     // coef = h (2 kappa / (m sigma^2)) sigma^-3 (2 pi)^(-3/2): the tapered kernel's second moment m sigma^2
     // is renormalised to sigma^2 so that kappa (nu) is the true diffusivity (viscosity).
-    const float coef = float(h * rate / (PseSecondMoment(kPseCutoff) * double(sigma) * sigma * sigma *
-                                         std::pow(2.0 * kPi, 1.5)));
+    auto coefFor = [&](int sub) {
+        const double h = double(dt) / sub;
+        return float(h * rate / (PseSecondMoment(kPseCutoff) * double(sigma) * sigma * sigma * std::pow(2.0 * kPi, 1.5)));
+    };
+    int sub = substeps(1.0);
+    float coef = coefFor(sub);
     std::vector<float>* delta = p.delta;
     for (int c = 0; c < C; ++c) {
         p.f[c].resize(n);
@@ -301,7 +286,18 @@ void DiffuseChannels(Simulation::Impl& sim, float dt, float diff, std::vector<fl
             for (std::size_t s = b; s < e; ++s)
                 for (int c = 0; c < C; ++c) p.f[c][s] = (*fields[c])[p.order[s]];
         });
-        Exchange<C>(p, sigma, coef, delta);
+        if (it == 0) {
+            float maxSum = 0.0f;
+            Exchange<C>(p, sigma, coef, delta, &maxSum);
+            const int need = substeps(double(maxSum) / kLatticeSum);
+            if (need > sub) {
+                sub = need;
+                coef = coefFor(sub);
+                Exchange<C>(p, sigma, coef, delta);
+            }
+        } else {
+            Exchange<C>(p, sigma, coef, delta);
+        }
         ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
             for (std::size_t s = b; s < e; ++s) {
                 const std::uint32_t id = p.order[s];
@@ -316,6 +312,7 @@ void DiffuseChannels(Simulation::Impl& sim, float dt, float diff, std::vector<fl
             }
         });
     }
+    ps.pseSubsteps = sub;
 }
 
 void Prepare(Simulation::Impl& sim) {
