@@ -67,7 +67,7 @@ struct TracerScalarSpans {
 /// Result of Step(): ok, or what went wrong (capacity, non-finite state naming step and stage).
 struct StepStatus {
     Status status;
-    int substeps = 1;
+    int substeps = 1;  ///< Equal sub-steps the step was split into (Settings::adaptiveSubsteps); 1 otherwise.
     /// An emitter was stopped this step by Settings::maxVortons / maxTracers (the status stays Ok).
     bool capacityReached = false;
     bool ok() const { return status.ok(); }
@@ -144,6 +144,7 @@ public:
     TracerScalarSpans TracerScalars() const;
 
     /// Velocity induced at arbitrary points by the current vortons (direct sum, mollified as last step).
+    /// Does nothing when points or out is null.
     void SampleVelocity(const Vec3* points, std::size_t count, Vec3* out) const;
 
     /// 64-bit FNV-1a hash over the raw bytes of the whole state in id order.

@@ -288,6 +288,7 @@ const PhaseTimes& Simulation::LastPhaseTimes() const { return mImpl->times; }
 
 void Simulation::SampleVelocity(const Vec3* points, std::size_t count, Vec3* out) const {
     const Impl& s = *mImpl;
+    if (count == 0 || !points || !out) return;
     detail::SourceSet src;
     detail::Vec3Array t, u;
     t.resize(count);
