@@ -109,8 +109,8 @@ typedef struct vorton_settings {
     float specific_heat;            /**< c_p (J/(kg K)), > 0. Typical 1000. */
     /* Stability: adaptive sub-stepping (off by default) */
     int32_t adaptive_substeps;      /**< 0/1: split a step when a limit below would be exceeded. */
-    float substep_cfl;              /**< Grid cells a vorton may cross per sub-step. Typical 1. */
-    float substep_gradient;         /**< Limit on |grad u| dt per sub-step. Typical 0.5. */
+    float substep_cfl;              /**< Grid cells a vorton may cross per sub-step. Typical 2. */
+    float substep_gradient;         /**< Limit on |grad u| dt per sub-step. Typical 1. */
     int32_t max_substeps;           /**< Cap on sub-steps per step, [1, 1024]. Typical 16. */
     /* Execution */
     int32_t threads;                /**< Worker threads of the simulation's arena; 0 = all cores. Typical 2. */
