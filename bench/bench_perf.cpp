@@ -202,6 +202,45 @@ int RunPerf(bool quick) {
         for (int p = 0; p < PhaseTimes::kCount; ++p) std::printf(" %s=%.2f", PhaseTimes::Name(p), ph.ms[p]);
         std::printf("\n");
     }
+    // Body coupling (issue 5): 50k tracers and 4 bodies (dynamic sphere, spinning fixed sphere, kinematic
+    // sphere moved by the host each step, dynamic box) against the same load without bodies.
+    {
+        auto plain = Ring(1000, 50000, 2, false);
+        const double msPlain = MsPerStep(*plain, 2, steps);
+        auto sim = Ring(1000, 50000, 2, false);
+        BodyDesc b[4];
+        b[0].position = {0.0f, 0.0f, 0.3f};
+        b[0].mass = 0.02f;
+        b[1].mode = BodyMode::Fixed;
+        b[1].position = {0.9f, 0.0f, 0.0f};
+        b[1].angularVelocity = {0.0f, 0.0f, 20.0f};
+        b[2].mode = BodyMode::Kinematic;
+        b[2].position = {-0.9f, 0.0f, -0.2f};
+        b[2].velocity = {0.0f, 0.0f, 0.5f};
+        b[3].shape = BodyShape::Box;
+        b[3].position = {0.0f, 0.9f, 0.0f};
+        b[3].halfExtents = {0.15f, 0.1f, 0.2f};
+        b[3].mass = 0.5f;
+        BodyHandle kinematic;
+        for (int k = 0; k < 4; ++k) sim->AddBody(b[k], k == 2 ? &kinematic : nullptr);
+        for (int k = 0; k < 2; ++k) sim->Step(1.0f / 30.0f);
+        double total = 0, bodies = 0;
+        for (int k = 0; k < steps; ++k) {
+            BodyState d;  // the host drives its body each frame (the engine then moves it by v dt)
+            sim->GetBodyState(kinematic, &d);
+            d.velocity = {0.0f, 0.0f, 0.5f};
+            sim->SetBodyState(kinematic, d);
+            const double t0 = Now();
+            sim->Step(1.0f / 30.0f);
+            total += Now() - t0;
+            bodies += sim->LastPhaseTimes().ms[kPhaseBodies];
+        }
+        const double msBodies = 1e3 * total / steps;
+        std::printf("# body coupling, 1000 vortons + 50k tracers, 2 threads: %.3g ms/step without bodies, %.3g with 4, "
+                    "bodies phase %.3g ms\n", msPlain, msBodies, bodies / steps);
+        Row("ms_bodies_phase_50k_tracers_4_bodies", bodies / steps, "ms", "report");
+        Row("body_coupling_step_ratio", msBodies / msPlain, "ratio", "report");
+    }
     // 4. The vorton solver alone (no tracers) at 16k and 64k vortons.
     for (int n : {16000, 64000}) {
         auto sim = Ring(n, 0, 2, false);

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 
@@ -267,9 +268,25 @@ std::uint64_t HashState(const Simulation::Impl& sim) {
 }
 
 std::size_t FirstNonFinite(const std::vector<float>& a) {
-    for (std::size_t i = 0; i < a.size(); ++i)
-        if (!std::isfinite(a[i])) return i;
-    return std::numeric_limits<std::size_t>::max();
+    constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+    // Branch-free scan of the exponent bits (vectorises), in parallel chunks; the lowest bad index wins
+    // (min is exact, so the answer does not depend on the thread count). Runs after every stage over every
+    // particle, so it must cost next to nothing.
+    const float* data = a.data();
+    auto leaf = [data](std::size_t b, std::size_t e) {
+        std::uint32_t bad = 0;
+        for (std::size_t i = b; i < e; ++i) {
+            std::uint32_t bits;
+            std::memcpy(&bits, data + i, 4);
+            bad |= std::uint32_t((bits & 0x7f800000u) == 0x7f800000u);
+        }
+        if (!bad) return kNone;
+        for (std::size_t i = b; i < e; ++i)
+            if (!std::isfinite(data[i])) return i;
+        return kNone;
+    };
+    return ReduceHalving<std::size_t>(0, a.size(), 1 << 15, leaf,
+                                      [](std::size_t l, std::size_t r) { return std::min(l, r); });
 }
 
 std::size_t FirstNonFinite(const Vec3Array& a) {

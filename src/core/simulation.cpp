@@ -208,7 +208,7 @@ StepStatus Simulation::Step(float dt) {
             };
             // 1-2. Grid, mollification and velocity from vorticity at vortons, nodes and tracers.
             detail::EvaluateVelocity(s, s.pos, &s.tracerPos, &s.vel, &s.tracerVel);
-            if (!stage("velocity", detail::kCheckMotion | detail::kCheckTracers)) return;
+            if (!stage("velocity", detail::kCheckMotion | detail::kCheckTracerVel)) return;
             // Adaptive sub-stepping (core/substeps.h): stages 1-7 run subs times with dt / subs; the first
             // sub-step reuses the evaluation above. Jerk, emission and tracer scalars run once per step with dt.
             if (set.adaptiveSubsteps) subs = detail::EstimateSubsteps(s, dt).substeps;
@@ -219,7 +219,7 @@ StepStatus Simulation::Step(float dt) {
             for (sub = 0; sub < subs; ++sub) {
                 if (sub > 0) {
                     detail::EvaluateVelocity(s, s.pos, &s.tracerPos, &s.vel, &s.tracerVel);
-                    if (!stage("velocity", detail::kCheckMotion | detail::kCheckTracers)) return;
+                    if (!stage("velocity", detail::kCheckMotion | detail::kCheckTracerVel)) return;
                 }
                 if (!physics(set.stretching, kPhaseStretching, "stretching", [&] { detail::Stretch(s, h); })) return;
                 if (!physics(set.buoyancy && set.buoyancyGain != 0.0f, kPhaseBaroclinic, "baroclinic",
@@ -232,7 +232,7 @@ StepStatus Simulation::Step(float dt) {
                     return;
                 // 6. Advection of vortons and tracers.
                 detail::Advect(s, h);
-                if (!stage("advection", detail::kCheckMotion | detail::kCheckTracers)) return;
+                if (!stage("advection", detail::kCheckMotion | detail::kCheckTracerPos)) return;
                 // 7. Fluid-body interaction, then body update (src/bodies; timed as kPhaseBodies inside).
                 if (s.bodies.empty()) continue;
                 result.status = detail::StepBodies(s, h);
@@ -257,7 +257,8 @@ StepStatus Simulation::Step(float dt) {
             detail::EmitAndKill(s, dt, &result.capacityReached);
             detail::SampleTracerScalars(s);
             s.times.ms[kPhaseEmit] += emitTimer.Lap();
-            if (!stage("emit", detail::kCheckAll)) return;
+            // Without emitters nothing was added or aged: only the sampled tracer scalars are new.
+            if (!stage("emit", s.hasAges ? detail::kCheckAll : detail::kCheckScalars)) return;
         });
     } catch (const std::bad_alloc&) {
         result.status = {StatusCode::CapacityReached, "out of memory at step " + std::to_string(s.step + 1) +

@@ -55,6 +55,7 @@ struct VelocityContext {
     detail::PoissonReport poissonReport;
     detail::Vec3Array scratchTargets, scratchVelocity;
     std::vector<std::uint32_t> outsideIndex;  ///< Particles outside the grid (evaluated directly).
+    std::vector<std::uint8_t> outsideFlags;   ///< Per particle: 1 = outside the grid (scratch, reused).
 };
 
 struct Simulation::Impl {

@@ -379,7 +379,8 @@ Status Simulation::RestoreSnapshot(const std::uint8_t* data, std::size_t size) {
     StateFields(r, t);
     if (!r.ok) return Bad("truncated or malformed payload");
     if (r.Remaining() != 0) return Bad("trailing bytes in the payload");
-    Status st = ValidateState(t);
+    Status st;
+    s.arena->execute([&] { st = ValidateState(t); });  // its finiteness scan runs in parallel
     if (!st.ok()) return st;
     try {
         ForEachArray(s, t, [](auto& d, const auto& src) { ReserveFor(d, src); });

@@ -30,11 +30,54 @@ void AllowedRange(std::vector<float>& scratch, float* allowLo, float* allowHi) {
     const std::size_t i0 = n / 100, i1 = n - 1 - n / 100;
     std::nth_element(scratch.begin(), scratch.begin() + i0, scratch.end());
     const float q0 = scratch[i0];
-    std::nth_element(scratch.begin(), scratch.begin() + i1, scratch.end());
+    // Everything after i0 is >= q0 now: the upper quantile is in that part.
+    std::nth_element(scratch.begin() + i0 + 1, scratch.begin() + i1, scratch.end());
     const float q1 = scratch[i1];
     const float w = std::max(q1 - q0, 1e-6f * (std::fabs(q0) + std::fabs(q1)) + 1e-30f);
     *allowLo = q0 - 4.0f * w;
     *allowHi = q1 + 4.0f * w;
+}
+
+// Quantiles are estimated from at most this many points (a fixed stride through the points, so the
+// sample depends only on the input): the allowed box is 9x the quantile box, an estimate within a
+// fraction of a percent is plenty, and an exact selection over 256k tracers cost more than the sampling.
+constexpr std::size_t kQuantileSample = 16384;
+
+// Bounding box of the points inside the allowed box, per fixed chunk in parallel. min/max are exact, so
+// the result is the serial one for any thread count.
+struct Box {
+    float lo[3], hi[3];
+    bool empty = true;
+    void Add(const float c[3]) {
+        for (int a = 0; a < 3; ++a) {
+            lo[a] = empty ? c[a] : std::min(lo[a], c[a]);
+            hi[a] = empty ? c[a] : std::max(hi[a], c[a]);
+        }
+        empty = false;
+    }
+    void Add(const Box& b) {
+        if (b.empty) return;
+        Add(b.lo);
+        Add(b.hi);
+    }
+};
+
+Box BulkBox(const Vec3Array& p, const float allowLo[3], const float allowHi[3]) {
+    constexpr std::size_t kChunk = 16384;
+    std::vector<Box> part((p.size() + kChunk - 1) / kChunk);
+    ParallelChunks(p.size(), kChunk, [&](std::size_t b, std::size_t e) {
+        Box box;
+        for (std::size_t i = b; i < e; ++i) {
+            const float c[3] = {p.x[i], p.y[i], p.z[i]};
+            bool in = true;
+            for (int a = 0; a < 3; ++a) in = in && c[a] >= allowLo[a] && c[a] <= allowHi[a];
+            if (in) box.Add(c);
+        }
+        part[b / kChunk] = box;
+    });
+    Box all;
+    for (const Box& b : part) all.Add(b);
+    return all;
 }
 
 }  // namespace
@@ -51,48 +94,6 @@ double UniformGrid::CellMeasure(int* activeAxes) const {
     return active ? m : 0.0;
 }
 
-bool UniformGrid::Contains(Vec3 p) const {
-    const Vec3 mx = Max();
-    for (int a = 0; a < 3; ++a) {
-        if (Collapsed(a)) continue;
-        if (!(p[a] >= min[a] && p[a] <= mx[a])) return false;
-    }
-    return true;
-}
-
-Stencil UniformGrid::StencilAt(Vec3 p) const {
-    int i0[3];
-    float f[3];
-    for (int a = 0; a < 3; ++a) {
-        if (Collapsed(a)) {
-            i0[a] = 0;
-            f[a] = 0.0f;
-            continue;
-        }
-        const float t = (p[a] - min[a]) / cell[a];
-        int i = int(std::floor(t));
-        i = std::clamp(i, 0, nodes[a] - 2);
-        i0[a] = i;
-        f[a] = std::clamp(t - float(i), 0.0f, 1.0f);
-    }
-    Stencil s;
-    int c = 0;
-    for (int dk = 0; dk < 2; ++dk)
-        for (int dj = 0; dj < 2; ++dj)
-            for (int di = 0; di < 2; ++di, ++c) {
-                const int i = std::min(i0[0] + di, nodes[0] - 1);
-                const int j = std::min(i0[1] + dj, nodes[1] - 1);
-                const int k = std::min(i0[2] + dk, nodes[2] - 1);
-                const float wx = di ? f[0] : 1.0f - f[0];
-                const float wy = dj ? f[1] : 1.0f - f[1];
-                const float wz = dk ? f[2] : 1.0f - f[2];
-                // On a collapsed axis the "upper" node has weight f = 0, so it adds nothing.
-                s.index[c] = Index(i, j, k);
-                s.weight[c] = wx * wy * wz;
-            }
-    return s;
-}
-
 void UniformGrid::NodePositions(Vec3Array* out) const {
     out->resize(NodeCount());
     for (int k = 0; k < nodes[2]; ++k)
@@ -105,44 +106,34 @@ UniformGrid FitGrid(const Vec3Array& points, const Vec3Array* extra, std::size_t
     const std::size_t n = points.size() + (extra ? extra->size() : 0);
     if (n == 0) return g;
     float lo[3], hi[3], allowLo[3], allowHi[3];
+    const std::size_t stride = (n + kQuantileSample - 1) / kQuantileSample;
     std::vector<float> scratch;
-    scratch.reserve(n);
+    scratch.reserve((n + stride - 1) / stride);
     for (int a = 0; a < 3; ++a) {
         const std::vector<float>* axis[2] = {a == 0 ? &points.x : a == 1 ? &points.y : &points.z,
                                              extra ? (a == 0 ? &extra->x : a == 1 ? &extra->y : &extra->z) : nullptr};
         scratch.clear();
-        for (auto* v : axis)
-            if (v) scratch.insert(scratch.end(), v->begin(), v->end());
+        // Every stride-th point of the concatenation points ++ extra.
+        for (std::size_t i = 0; i < n; i += stride)
+            scratch.push_back(i < points.size() ? (*axis[0])[i] : (*axis[1])[i - points.size()]);
         AllowedRange(scratch, &allowLo[a], &allowHi[a]);
     }
     // The box of the bulk: the points inside the allowed range on every axis. (Per-axis bounds would keep
     // an outlier's in-range coordinates: a vorton at (1e6, 0, 0) pinned the z range of a ring rising
     // along z at z = 0, so the cells grew with the ring's travel and the mollification with them.)
-    auto bulk = [&](const Vec3Array& p, bool first) {
-        for (std::size_t i = 0; i < p.size(); ++i) {
-            const float c[3] = {p.x[i], p.y[i], p.z[i]};
-            bool in = true;
-            for (int a = 0; a < 3; ++a) in = in && c[a] >= allowLo[a] && c[a] <= allowHi[a];
-            if (!in) continue;
-            for (int a = 0; a < 3; ++a) {
-                lo[a] = first ? c[a] : std::min(lo[a], c[a]);
-                hi[a] = first ? c[a] : std::max(hi[a], c[a]);
-            }
-            first = false;
-        }
-        return first;
-    };
-    bool none = bulk(points, true);
-    if (extra) none = bulk(*extra, none);
-    if (none) {
+    Box box = BulkBox(points, allowLo, allowHi);
+    if (extra) box.Add(BulkBox(*extra, allowLo, allowHi));
+    if (box.empty) {
         // Every point is outlying on some axis (cannot happen with >= 64 points per axis in one cloud, but
         // keep a valid box): all of them.
-        for (int a = 0; a < 3; ++a) {
-            allowLo[a] = -std::numeric_limits<float>::infinity();
-            allowHi[a] = std::numeric_limits<float>::infinity();
-        }
-        none = bulk(points, true);
-        if (extra) bulk(*extra, none);
+        constexpr float kInf = std::numeric_limits<float>::infinity();
+        const float everyLo[3] = {-kInf, -kInf, -kInf}, everyHi[3] = {kInf, kInf, kInf};
+        box = BulkBox(points, everyLo, everyHi);
+        if (extra) box.Add(BulkBox(*extra, everyLo, everyHi));
+    }
+    for (int a = 0; a < 3; ++a) {
+        lo[a] = box.lo[a];
+        hi[a] = box.hi[a];
     }
     const float maxExtent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
     bool active[3];
@@ -189,19 +180,6 @@ UniformGrid FitGrid(const Vec3Array& points, const Vec3Array* extra, std::size_t
         }
     }
     return g;
-}
-
-Vec3 Interpolate(const UniformGrid& g, const Vec3Array& field, Vec3 p) {
-    const Stencil s = g.StencilAt(p);
-    Vec3 r{0, 0, 0};
-    for (int c = 0; c < 8; ++c) {
-        const std::size_t i = s.index[c];
-        const float w = s.weight[c];
-        r.x += w * field.x[i];
-        r.y += w * field.y[i];
-        r.z += w * field.z[i];
-    }
-    return r;
 }
 
 float InterpolateScalar(const UniformGrid& g, const std::vector<float>& field, Vec3 p) {

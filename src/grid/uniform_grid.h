@@ -35,9 +35,47 @@ struct UniformGrid {
     /// Volume (3-D), area (2-D) or length (1-D) of one cell over the non-collapsed axes.
     double CellMeasure(int* activeAxes) const;
     /// True when p lies inside the grid box (on collapsed axes: any coordinate is accepted).
-    bool Contains(Vec3 p) const;
-    /// Stencil of p; p must be inside (Contains), coordinates are clamped against round-off.
-    Stencil StencilAt(Vec3 p) const;
+    bool Contains(Vec3 p) const {
+        const Vec3 mx = Max();
+        for (int a = 0; a < 3; ++a)
+            if (!Collapsed(a) && !(p[a] >= min[a] && p[a] <= mx[a])) return false;
+        return true;
+    }
+    /// Stencil of p; p must be inside (Contains), coordinates are clamped against round-off. Inline: it
+    /// is the inner loop of every particle-grid transfer (tracer sampling is most of a tracer-heavy step).
+    Stencil StencilAt(Vec3 p) const {
+        const std::size_t axisStride[3] = {1, std::size_t(nodes[0]), std::size_t(nodes[0]) * std::size_t(nodes[1])};
+        std::size_t base = 0, stride[3];
+        float f[3];
+        for (int a = 0; a < 3; ++a) {
+            if (Collapsed(a)) {  // the "upper" node is the same node, with weight 0
+                stride[a] = 0;
+                f[a] = 0.0f;
+                continue;
+            }
+            const float t = (p[a] - min[a]) / cell[a];
+            // i = clamp(floor(t), 0, nodes - 2) without a floor call (floor commutes with the integer
+            // clamp; t >= 0 after it, so truncation is floor); a NaN t lands on 0.
+            const float tc = t > 0.0f ? (t < float(nodes[a] - 2) ? t : float(nodes[a] - 2)) : 0.0f;
+            const int i = int(tc);
+            const float fr = t - float(i);
+            f[a] = fr < 0.0f ? 0.0f : (fr > 1.0f ? 1.0f : fr);  // std::clamp(fr, 0, 1)
+            base += std::size_t(i) * axisStride[a];
+            stride[a] = axisStride[a];
+        }
+        Stencil s;
+        int c = 0;
+        for (int dk = 0; dk < 2; ++dk)
+            for (int dj = 0; dj < 2; ++dj)
+                for (int di = 0; di < 2; ++di, ++c) {
+                    const float wx = di ? f[0] : 1.0f - f[0];
+                    const float wy = dj ? f[1] : 1.0f - f[1];
+                    const float wz = dk ? f[2] : 1.0f - f[2];
+                    s.index[c] = base + std::size_t(di) * stride[0] + std::size_t(dj) * stride[1] + std::size_t(dk) * stride[2];
+                    s.weight[c] = wx * wy * wz;
+                }
+        return s;
+    }
     /// Positions of all nodes in index order.
     void NodePositions(Vec3Array* out) const;
 };
@@ -47,8 +85,24 @@ struct UniformGrid {
 /// every non-collapsed axis.
 UniformGrid FitGrid(const Vec3Array& points, const Vec3Array* extraPoints, std::size_t targetCells, float margin);
 
-/// Trilinear interpolation of a node field.
-Vec3 Interpolate(const UniformGrid& g, const Vec3Array& field, Vec3 p);
+/// Trilinear interpolation of a node field (inline: see StencilAt).
+inline Vec3 Interpolate(const UniformGrid& g, const Vec3Array& field, Vec3 p) {
+    const Stencil s = g.StencilAt(p);
+    Vec3 r{0, 0, 0};
+    for (int c = 0; c < 8; ++c) {
+        const std::size_t i = s.index[c];
+        const float w = s.weight[c];
+        r.x += w * field.x[i];
+        r.y += w * field.y[i];
+        r.z += w * field.z[i];
+    }
+    return r;
+}
+/// Interpolate(g, field, p[i]) into out[i] for i in [begin, end) and points inside the grid (Contains);
+/// the others are left unwritten and flagged outside[i] = 1 (inside ones 0). Vectorised across points
+/// with the same per-lane arithmetic as Interpolate: the same bits on every ISA (grid_sample.cpp).
+void InterpolateRange(const UniformGrid& g, const Vec3Array& field, const Vec3Array& p, std::size_t begin,
+                      std::size_t end, Vec3Array* out, std::uint8_t* outside);
 float InterpolateScalar(const UniformGrid& g, const std::vector<float>& field, Vec3 p);
 
 /// Jacobian J[a][b] = d u_a / d x_b at every node: central differences, one-sided at the faces,

@@ -39,9 +39,9 @@ void BuildSources(const Vec3Array& pos, const Vec3Array& vort, const std::vector
 
 namespace {
 
-constexpr int kLanes = 16;
+constexpr int kLanes = kKernelLanes;
 
-// One block of 16 targets against sources [begin, end). The inner loop over lanes is what the compiler
+// One block of 16 targets against sources [begin, end). The lane loop (AddSource16) is what the compiler
 // vectorises; the order of the sum over j is the same for every lane width.
 __attribute__((target_clones("avx512f", "avx2", "default"))) void Block16(
     const float* __restrict sx, const float* __restrict sy, const float* __restrict sz, const float* __restrict sax,
@@ -49,34 +49,11 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void Block16(
     const float* __restrict sinv, std::size_t begin, std::size_t end, const float* __restrict px,
     const float* __restrict py, const float* __restrict pz, float* __restrict ox, float* __restrict oy,
     float* __restrict oz) {
-    float accx[kLanes], accy[kLanes], accz[kLanes];
-    for (int k = 0; k < kLanes; ++k) {
-        accx[k] = ox[k];
-        accy[k] = oy[k];
-        accz[k] = oz[k];
-    }
-    for (std::size_t j = begin; j < end; ++j) {
-        const float xj = sx[j], yj = sy[j], zj = sz[j];
-        const float ax = sax[j], ay = say[j], az = saz[j];
-        const float rho2 = srho2[j], inv = sinv[j];
-        for (int k = 0; k < kLanes; ++k) {
-            const float dx = px[k] - xj, dy = py[k] - yj, dz = pz[k] - zj;
-            const float d2 = dx * dx + dy * dy + dz * dz;
-            const float far = 1.0f / (d2 * std::sqrt(d2));
-            const float kk = d2 < rho2 ? inv : far;
-            const float cx = ay * dz - az * dy;
-            const float cy = az * dx - ax * dz;
-            const float cz = ax * dy - ay * dx;
-            accx[k] += cx * kk;
-            accy[k] += cy * kk;
-            accz[k] += cz * kk;
-        }
-    }
-    for (int k = 0; k < kLanes; ++k) {
-        ox[k] = accx[k];
-        oy[k] = accy[k];
-        oz[k] = accz[k];
-    }
+    Lanes16 acc;
+    acc.Load(ox, oy, oz);
+    for (std::size_t j = begin; j < end; ++j)
+        AddSource16(px, py, pz, sx[j], sy[j], sz[j], sax[j], say[j], saz[j], srho2[j], sinv[j], acc);
+    acc.Store(ox, oy, oz);
 }
 
 // Targets [b, e) in blocks of 16; a partial last block is padded with copies of its last target.

@@ -23,6 +23,7 @@
 #include <cstring>
 
 #include "core/parallel.h"
+#include "velocity/kernel.h"
 #include "velocity/treecode_internal.h"
 
 namespace vorton::detail {
@@ -32,40 +33,17 @@ namespace {
 constexpr std::size_t kBlock = 128;      // Targets per block (a multiple of the 16 SIMD lanes); measured best
                                          // of 32..256 on the ring (walk cost vs list length).
 constexpr std::uint32_t kDirectMax = 8;  // Original leaves: cells with this few sources are not opened.
-constexpr int kLanes = 16;
+constexpr int kLanes = kKernelLanes;
 
 // 16 targets against a list of sources (supervortons or vortons): the direct kernel of SPEC §3.
 __attribute__((target_clones("avx512f", "avx2", "default"))) void MonoBlock16(
     const TreeSource* __restrict L, std::size_t count, const float* __restrict px, const float* __restrict py,
     const float* __restrict pz, float* __restrict ox, float* __restrict oy, float* __restrict oz) {
-    float accx[kLanes], accy[kLanes], accz[kLanes];
-    for (int k = 0; k < kLanes; ++k) {
-        accx[k] = ox[k];
-        accy[k] = oy[k];
-        accz[k] = oz[k];
-    }
-    for (std::size_t j = 0; j < count; ++j) {
-        const float xj = L[j].x, yj = L[j].y, zj = L[j].z;
-        const float ax = L[j].ax, ay = L[j].ay, az = L[j].az;
-        const float rho2 = L[j].rho2, inv = L[j].inv;
-        for (int k = 0; k < kLanes; ++k) {
-            const float dx = px[k] - xj, dy = py[k] - yj, dz = pz[k] - zj;
-            const float d2 = dx * dx + dy * dy + dz * dz;
-            const float far = 1.0f / (d2 * std::sqrt(d2));
-            const float kk = d2 < rho2 ? inv : far;
-            const float cx = ay * dz - az * dy;
-            const float cy = az * dx - ax * dz;
-            const float cz = ax * dy - ay * dx;
-            accx[k] += cx * kk;
-            accy[k] += cy * kk;
-            accz[k] += cz * kk;
-        }
-    }
-    for (int k = 0; k < kLanes; ++k) {
-        ox[k] = accx[k];
-        oy[k] = accy[k];
-        oz[k] = accz[k];
-    }
+    Lanes16 acc;
+    acc.Load(ox, oy, oz);
+    for (std::size_t j = 0; j < count; ++j)
+        AddSource16(px, py, pz, L[j].x, L[j].y, L[j].z, L[j].ax, L[j].ay, L[j].az, L[j].rho2, L[j].inv, acc);
+    acc.Store(ox, oy, oz);
 }
 
 // 16 targets against dipole-corrected supervortons:
@@ -73,12 +51,8 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void MonoBlock16(
 __attribute__((target_clones("avx512f", "avx2", "default"))) void DipoleBlock16(
     const TreeDipole* __restrict L, std::size_t count, const float* __restrict px, const float* __restrict py,
     const float* __restrict pz, float* __restrict ox, float* __restrict oy, float* __restrict oz) {
-    float accx[kLanes], accy[kLanes], accz[kLanes];
-    for (int k = 0; k < kLanes; ++k) {
-        accx[k] = ox[k];
-        accy[k] = oy[k];
-        accz[k] = oz[k];
-    }
+    Lanes16 acc;
+    acc.Load(ox, oy, oz);
     for (std::size_t j = 0; j < count; ++j) {
         const TreeDipole& c = L[j];
         const float cx = c.cx, cy = c.cy, cz = c.cz, ax = c.ax, ay = c.ay, az = c.az;
@@ -95,16 +69,12 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void DipoleBlock16(
             const float qx = dxx * sx + dxy * sy + dxz * sz;
             const float qy = dyx * sx + dyy * sy + dyz * sz;
             const float qz = dzx * sx + dzy * sy + dzz * sz;
-            accx[k] += (ay * sz - az * sy - wx) * k1 + (qy * sz - qz * sy) * k3;
-            accy[k] += (az * sx - ax * sz - wy) * k1 + (qz * sx - qx * sz) * k3;
-            accz[k] += (ax * sy - ay * sx - wz) * k1 + (qx * sy - qy * sx) * k3;
+            acc.x[k] += (ay * sz - az * sy - wx) * k1 + (qy * sz - qz * sy) * k3;
+            acc.y[k] += (az * sx - ax * sz - wy) * k1 + (qz * sx - qx * sz) * k3;
+            acc.z[k] += (ax * sy - ay * sx - wz) * k1 + (qx * sy - qy * sx) * k3;
         }
     }
-    for (int k = 0; k < kLanes; ++k) {
-        ox[k] = accx[k];
-        oy[k] = accy[k];
-        oz[k] = accz[k];
-    }
+    acc.Store(ox, oy, oz);
 }
 
 }  // namespace

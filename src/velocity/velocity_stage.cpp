@@ -53,15 +53,10 @@ void SampleParticles(Simulation::Impl& sim, const Vec3Array& p, Vec3Array* u) {
     VelocityContext& vc = sim.velocity;
     const std::size_t n = p.size();
     u->resize(n);
-    std::vector<std::uint8_t> outside(n, 0);
-    ParallelChunks(n, kParticleChunk, [&](std::size_t b, std::size_t e) {
-        for (std::size_t i = b; i < e; ++i) {
-            const Vec3 x = p.get(i);
-            if (vc.velocityGrid.Contains(x))
-                u->set(i, Interpolate(vc.velocityGrid, vc.nodeVelocity, x));
-            else
-                outside[i] = 1;
-        }
+    std::vector<std::uint8_t>& outside = vc.outsideFlags;
+    outside.resize(n);
+    ParallelChunks(n, 2048, [&](std::size_t b, std::size_t e) {
+        InterpolateRange(vc.velocityGrid, vc.nodeVelocity, p, b, e, u, outside.data());
     });
     vc.outsideIndex.clear();
     for (std::size_t i = 0; i < n; ++i)

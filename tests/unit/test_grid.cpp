@@ -136,3 +136,41 @@ TEST(Grid, ParallelSplatIsDeterministic) {
         EXPECT_EQ(0, std::memcmp(f.z.data(), ref.z.data(), f.z.size() * 4)) << threads;
     }
 }
+
+// The vectorised sampler (grid_sample.cpp) must give Interpolate's bits for every point, flag exactly the
+// points Contains rejects, and handle a partial last block and a collapsed (2-D) axis.
+TEST(Grid, VectorisedSamplingEqualsScalarInterpolationBitForBit) {
+    for (const bool flat : {false, true}) {
+        Vec3Array p = RandomPoints(1000 + 7, 2.0f, 3);
+        if (flat)
+            for (float& z : p.z) z = 0.25f;
+        const UniformGrid g = FitGrid(p, nullptr, 500, 0.0f);
+        ASSERT_EQ(g.Collapsed(2), flat);
+        Vec3Array field;
+        field.resize(g.NodeCount());
+        for (std::size_t n = 0; n < g.NodeCount(); ++n)
+            field.set(n, {std::sin(0.37f * float(n)), std::cos(0.11f * float(n)), 0.001f * float(n)});
+        // Query points: the fitted ones, some beyond the box on each side, and the box corners exactly.
+        Vec3Array q = RandomPoints(3000 + 5, 2.6f, 4);
+        q.push_back(g.min);
+        q.push_back(g.Max());
+        Vec3Array out;
+        out.assign(q.size(), -7.0f);
+        std::vector<std::uint8_t> outside(q.size(), 9);
+        InterpolateRange(g, field, q, 0, q.size(), &out, outside.data());
+        std::size_t in = 0;
+        for (std::size_t i = 0; i < q.size(); ++i) {
+            const Vec3 x = q.get(i);
+            ASSERT_EQ(outside[i], g.Contains(x) ? 0 : 1) << "point " << i;
+            if (outside[i]) {
+                EXPECT_EQ(out.get(i).x, -7.0f) << "outside point " << i << " must not be written";
+                continue;
+            }
+            ++in;
+            const Vec3 ref = Interpolate(g, field, x), got = out.get(i);
+            ASSERT_EQ(std::memcmp(&ref, &got, sizeof ref), 0) << "point " << i;
+        }
+        EXPECT_GT(in, q.size() / 4);  // both kinds are exercised
+        EXPECT_LT(in, q.size());
+    }
+}
