@@ -66,13 +66,18 @@ endif()
 # Godot GDExtension). It exports only the vorton_* C functions; the static vorton and vorton_io inside it
 # stay hidden (--exclude-libs), so it can sit next to another copy of TBB-using C++ code.
 if(VORTON_BUILD_C_API)
-    add_library(vorton_c SHARED src/capi/vorton_c.cpp)
+    add_library(vorton_c SHARED src/capi/vorton_c.cpp src/capi/vorton_c_bodies.cpp)
     add_library(vorton::vorton_c ALIAS vorton_c)
     target_include_directories(vorton_c PUBLIC
         $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
     target_link_libraries(vorton_c PRIVATE vorton vorton_io $<BUILD_INTERFACE:vorton_options>)
     target_compile_definitions(vorton_c PRIVATE VORTON_C_BUILD VORTON_VERSION_STRING="${PROJECT_VERSION}")
-    target_link_options(vorton_c PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+    target_link_options(vorton_c PRIVATE -Wl,--exclude-libs,ALL)
+    # clang links the sanitizer runtime into executables only: a sanitized .so leaves its hooks to the
+    # program that loads it, so "no undefined symbols" holds only for normal builds.
+    if(NOT VORTON_SANITIZE)
+        target_link_options(vorton_c PRIVATE -Wl,--no-undefined)
+    endif()
     set_target_properties(vorton_c PROPERTIES C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden
         VISIBILITY_INLINES_HIDDEN ON VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 endif()

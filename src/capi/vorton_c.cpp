@@ -12,22 +12,14 @@
 #include <string>
 #include <vector>
 
+#include "capi_internal.h"
 #include "scene.h"
-#include "vorton/vorton.h"
 
 #ifndef VORTON_VERSION_STRING
 #define VORTON_VERSION_STRING "unknown"
 #endif
 
-struct vorton_sim {
-    std::unique_ptr<vorton::Simulation> sim;
-    std::vector<float> scratch;  // Interleaving buffer of vorton_sample_velocity.
-};
-
-namespace {
-
-using vorton::Status;
-using vorton::StatusCode;
+namespace vorton::capi {
 
 thread_local std::string tLastError;
 
@@ -94,21 +86,6 @@ vorton_status FailNoThrow(vorton_status code, const char* function, const char* 
     }
     return code;
 }
-
-// Runs f() and turns any escaping exception into a status: the C boundary never unwinds.
-template <class F>
-vorton_status Guard(const char* function, F&& f) noexcept {
-    try {
-        return f();
-    } catch (const std::bad_alloc&) {
-        return FailNoThrow(VORTON_ERROR_OUT_OF_MEMORY, function, "out of memory");
-    } catch (const std::exception& e) {
-        return FailNoThrow(VORTON_ERROR_INTERNAL, function, e.what());
-    } catch (...) {
-        return FailNoThrow(VORTON_ERROR_INTERNAL, function, "internal error (unknown exception)");
-    }
-}
-
 vorton_status NullArgument(const char* function, const char* argument) {
     return Fail(VORTON_ERROR_INVALID_ARGUMENT, std::string(function) + ": " + argument + " is NULL");
 }
@@ -134,16 +111,6 @@ void Put(vorton::Quat q, float a[4]) {
     a[3] = q.z;
 }
 
-// Converts a C enum / boolean field, rejecting (never clamping) values out of range.
-template <class E>
-bool EnumField(const char* field, std::int32_t value, std::int32_t count, E* out, std::string* error) {
-    if (value < 0 || value >= count) {
-        *error = std::string(field) + " = " + std::to_string(value) + ": expected 0.." + std::to_string(count - 1);
-        return false;
-    }
-    *out = static_cast<E>(value);
-    return true;
-}
 bool BoolField(const char* field, std::int32_t value, bool* out, std::string* error) {
     if (value != 0 && value != 1) {
         *error = std::string(field) + " = " + std::to_string(value) + ": expected 0 or 1";
@@ -240,27 +207,6 @@ void ToC(const vorton::Settings& s, vorton_settings* c) {
     c->track_jerk = s.trackJerk ? 1 : 0;
 }
 
-vorton_status ToCpp(const vorton_body_desc& c, vorton::BodyDesc* d) {
-    if (c.struct_size != sizeof(vorton_body_desc)) return StructSizeMismatch("body", c.struct_size, sizeof(vorton_body_desc));
-    std::string e;
-    if (!EnumField("body.shape", c.shape, 2, &d->shape, &e) || !EnumField("body.mode", c.mode, 3, &d->mode, &e))
-        return Fail(VORTON_ERROR_INVALID_ARGUMENT, e);
-    d->position = V(c.position);
-    d->orientation = Q(c.orientation);
-    d->radius = c.radius;
-    d->halfExtents = V(c.half_extents);
-    d->mass = c.mass;
-    d->velocity = V(c.velocity);
-    d->angularVelocity = V(c.angular_velocity);
-    d->temperature = c.temperature;
-    d->heatCapacity = c.heat_capacity;
-    d->conductivity = c.conductivity;
-    d->boundaryThickness = c.boundary_thickness;
-    d->boundaryGain = c.boundary_gain;
-    d->spin = c.spin;
-    return VORTON_OK;  // Simulation::AddBody validates the values.
-}
-
 vorton_status CheckSim(const vorton_sim* sim, const char* function) {
     if (!sim || !sim->sim) return NullArgument(function, "sim");
     return VORTON_OK;
@@ -283,7 +229,9 @@ vorton_status BadWhich(const char* function, std::int32_t which, int count) {
                                                    ": expected 0.." + std::to_string(count - 1));
 }
 
-}  // namespace
+}  // namespace vorton::capi
+
+using namespace vorton::capi;
 
 extern "C" {
 
@@ -525,100 +473,6 @@ vorton_status vorton_sample_velocity(const vorton_sim* sim, const float* xyz, si
         return Succeed();
     });
 }
-
-void vorton_body_desc_default(vorton_body_desc* out) {
-    if (!out) return;
-    const vorton::BodyDesc d;
-    std::memset(out, 0, sizeof *out);
-    out->struct_size = sizeof(vorton_body_desc);
-    out->shape = std::int32_t(d.shape);
-    out->mode = std::int32_t(d.mode);
-    Put(d.position, out->position);
-    Put(d.orientation, out->orientation);
-    out->radius = d.radius;
-    Put(d.halfExtents, out->half_extents);
-    out->mass = d.mass;
-    Put(d.velocity, out->velocity);
-    Put(d.angularVelocity, out->angular_velocity);
-    out->temperature = d.temperature;
-    out->heat_capacity = d.heatCapacity;
-    out->conductivity = d.conductivity;
-    out->boundary_thickness = d.boundaryThickness;
-    out->boundary_gain = d.boundaryGain;
-    out->spin = d.spin;
-}
-
-vorton_status vorton_add_body(vorton_sim* sim, const vorton_body_desc* desc, vorton_body* out_body) {
-    return Guard("vorton_add_body", [&]() -> vorton_status {
-        if (out_body) *out_body = 0;
-        if (vorton_status st = CheckSim(sim, "vorton_add_body"); st != VORTON_OK) return st;
-        if (!desc) return NullArgument("vorton_add_body", "desc");
-        vorton::BodyDesc d;
-        if (vorton_status st = ToCpp(*desc, &d); st != VORTON_OK) return st;
-        vorton::BodyHandle h;
-        const Status st = sim->sim->AddBody(d, &h);
-        if (st.ok() && out_body) *out_body = h.id;
-        return FromStatus(st);
-    });
-}
-
-vorton_status vorton_remove_body(vorton_sim* sim, vorton_body body) {
-    return Guard("vorton_remove_body", [&]() -> vorton_status {
-        if (vorton_status st = CheckSim(sim, "vorton_remove_body"); st != VORTON_OK) return st;
-        return FromStatus(sim->sim->RemoveBody(vorton::BodyHandle{body}));
-    });
-}
-
-vorton_status vorton_set_body_state(vorton_sim* sim, vorton_body body, const vorton_body_state* state) {
-    return Guard("vorton_set_body_state", [&]() -> vorton_status {
-        if (vorton_status st = CheckSim(sim, "vorton_set_body_state"); st != VORTON_OK) return st;
-        if (!state) return NullArgument("vorton_set_body_state", "state");
-        vorton::BodyState s;
-        s.position = V(state->position);
-        s.orientation = Q(state->orientation);
-        s.velocity = V(state->velocity);
-        s.angularVelocity = V(state->angular_velocity);
-        s.temperature = state->temperature;
-        return FromStatus(sim->sim->SetBodyState(vorton::BodyHandle{body}, s));
-    });
-}
-
-vorton_status vorton_get_body_state(const vorton_sim* sim, vorton_body body, vorton_body_state* out) {
-    return Guard("vorton_get_body_state", [&]() -> vorton_status {
-        if (vorton_status st = CheckSim(sim, "vorton_get_body_state"); st != VORTON_OK) return st;
-        if (!out) return NullArgument("vorton_get_body_state", "out");
-        vorton::BodyState s;
-        const Status st = sim->sim->GetBodyState(vorton::BodyHandle{body}, &s);
-        if (!st.ok()) return FromStatus(st);
-        std::memset(out, 0, sizeof *out);
-        Put(s.position, out->position);
-        Put(s.orientation, out->orientation);
-        Put(s.velocity, out->velocity);
-        Put(s.angularVelocity, out->angular_velocity);
-        out->temperature = s.temperature;
-        return Succeed();
-    });
-}
-
-vorton_status vorton_get_body_impulse(const vorton_sim* sim, vorton_body body, vorton_body_impulse* out) {
-    return Guard("vorton_get_body_impulse", [&]() -> vorton_status {
-        if (vorton_status st = CheckSim(sim, "vorton_get_body_impulse"); st != VORTON_OK) return st;
-        if (!out) return NullArgument("vorton_get_body_impulse", "out");
-        vorton::BodyImpulse b;
-        const Status st = sim->sim->GetBodyImpulse(vorton::BodyHandle{body}, &b);
-        if (!st.ok()) return FromStatus(st);
-        std::memset(out, 0, sizeof *out);
-        Put(b.linear, out->linear);
-        Put(b.angular, out->angular);
-        Put(b.angularFromVortons, out->angular_from_vortons);
-        out->heat = b.heat;
-        out->vorton_contacts = b.vortonContacts;
-        out->tracer_contacts = b.tracerContacts;
-        return Succeed();
-    });
-}
-
-size_t vorton_body_count(const vorton_sim* sim) { return sim && sim->sim ? sim->sim->BodyCount() : 0; }
 
 vorton_status vorton_state_hash(const vorton_sim* sim, uint64_t* out_hash) {
     return Guard("vorton_state_hash", [&]() -> vorton_status {
