@@ -16,8 +16,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (st.code != StatusCode::InvalidArgument || st.message.empty()) __builtin_trap();
         return 0;
     }
-    // Keep the run cheap: cap the particle counts, a few steps, one thread.
+    // Keep the run cheap: cap the particle counts (also what emitters may add: the first fuzz run found
+    // dt = 5 s with 6000 tracers/s, 30 000 new particles a step, slow but correct), the sub-steps, a few
+    // steps, one thread.
     scene.settings.threads = 1;
+    Settings& s = scene.settings;
+    if (s.maxVortons == 0 || s.maxVortons > 1000) s.maxVortons = 1000;
+    if (s.maxTracers == 0 || s.maxTracers > 2000) s.maxTracers = 2000;
+    if (s.maxSubsteps > 4) s.maxSubsteps = 4;
     Status cs;
     auto sim = io::CreateSimulation(scene, 200, 200, &cs);
     if (!sim) return 0;

@@ -103,13 +103,19 @@ void CurlRow(const UniformGrid& g, const double* const A[3], int j, int k, doubl
 // h^2 / 6 per axis. The remainder t = (rho^2/5 - h^2/6) / h^2 (in cells^2) is applied as the discrete
 // Gaussian kernel w_n = exp(-t) I_n(t) (Lindeberg's scale-space kernel: exact variance t, sums to one so
 // circulation is kept, continuous in t so the field does not jump as the grid changes).
+// For t > 600 the sampled Gaussian is used (I_n(t) overflows near t = 709 and exp(-t) I_n(t) became NaN;
+// the two kernels agree to ~1/(8t) there). The half width is capped at kMaxHalf taps: a core far wider
+// than any grid (t = inf, found by fuzzing) gets a flat kernel instead of an undefined int conversion.
+constexpr int kMaxHalf = 1 << 12;
 int GaussianTaps(double t, std::vector<double>* w) {
     if (!(t > 1e-12)) return -1;
-    const int half = std::max(1, int(std::ceil(3.0 * std::sqrt(t))));
+    const double reach = std::ceil(3.0 * std::sqrt(t));
+    const int half = std::max(1, reach < double(kMaxHalf) ? int(reach) : kMaxHalf);
     w->resize(std::size_t(2 * half + 1));
     double sum = 0.0;
     for (int q = -half; q <= half; ++q) {
-        const double v = std::exp(-t) * std::cyl_bessel_i(double(std::abs(q)), t);
+        const double v = t > 600.0 ? std::exp(-0.5 * double(q) * double(q) / t)
+                                  : std::exp(-t) * std::cyl_bessel_i(double(std::abs(q)), t);
         (*w)[std::size_t(q + half)] = v;
         sum += v;
     }

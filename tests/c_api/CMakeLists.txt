@@ -7,6 +7,11 @@ add_executable(c_api_test_c_api test_c_api.c)
 set_target_properties(c_api_test_c_api PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
     LINKER_LANGUAGE C)
 target_link_libraries(c_api_test_c_api PRIVATE vorton_c vorton_options)
+if(VORTON_SANITIZE)
+    # The sanitized C++ inside vorton_c needs the C++ part of the UBSan runtime, which clang links only
+    # into programs linked as C++ (the program itself stays C11).
+    set_target_properties(c_api_test_c_api PROPERTIES LINKER_LANGUAGE CXX)
+endif()
 target_compile_definitions(c_api_test_c_api PRIVATE
     VORTON_TEST_SCENE_DIR="${PROJECT_SOURCE_DIR}/scenes"
     VORTON_DEMO_EXE="$<$<TARGET_EXISTS:vorton-demo>:$<TARGET_FILE:vorton-demo>>")

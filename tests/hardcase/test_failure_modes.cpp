@@ -220,3 +220,36 @@ TEST(HardFailure, CliFlagsNameFlagAndValue) {
     }
     std::remove(cap.c_str());
 }
+
+// Fuzzing regression (fuzz_api, UBSan): a vorton radius of 3e19 m is valid, but its core squared
+// overflows float, so the Poisson solver's mollification width became t = inf and ceil(3 sqrt(t)) was
+// converted to int (undefined behaviour). Every method must step such a state to a finite result or
+// report it; the sanitizer build (tools/ci-sanitize.sh) checks there is no UB on the way.
+TEST(HardFailure, HugeVortonRadiusStaysDefinedForEveryMethod) {
+    for (VelocityMethod m : {VelocityMethod::Poisson, VelocityMethod::TreeGrid, VelocityMethod::DirectGrid,
+                             VelocityMethod::TreeVortons, VelocityMethod::DirectVortons}) {
+        Settings s;
+        s.velocityMethod = m;
+        s.threads = 1;
+        s.adaptiveSubsteps = true;
+        std::vector<VortonDesc> v;
+        RingDesc ring;
+        ring.count = 200;
+        MakeRing(ring, s.ambientTemperature, &v);
+        VortonDesc huge;
+        huge.position = {0.5f, 0.0f, 0.0f};
+        huge.vorticity = {0.0f, 1.0f, 0.0f};
+        huge.radius = 3e19f;
+        v.push_back(huge);
+        Status st;
+        auto sim = Simulation::Create(s, &st);
+        ASSERT_TRUE(sim) << st.message;
+        ASSERT_TRUE(sim->AddVortons(v).ok());
+        for (int k = 0; k < 3; ++k) {
+            const StepStatus r = sim->Step(1.0f / 30);
+            ASSERT_TRUE(r.ok() || r.status.code == StatusCode::NonFinite) << ToString(m) << ": " << r.status.message;
+            if (!r.ok()) break;
+            for (float x : sim->VortonPositions().x) ASSERT_TRUE(std::isfinite(x)) << ToString(m);
+        }
+    }
+}
