@@ -3,7 +3,7 @@
 //   direct_flops_fraction_of_peak  direct-kernel FLOP rate / add+mul peak (a throughput loop below)
 //   tracer_bandwidth_fraction      tracer advection bytes/s / large-memcpy bandwidth
 //   speedup_2_threads              whole-step 1-thread / 2-thread time on the reference load
-//   ms_step_*                      ms per step of the reference and scale loads (tree-grid, mollify 2)
+//   ms_step_*                      median ms per step of the reference and scale loads (tree-grid, mollify 2)
 //   bytes_per_vorton/_tracer       particle storage per particle (capacity, without render history)
 // CSV: metric,value,unit,target
 #include <algorithm>
@@ -73,9 +73,11 @@ double CopyBandwidth() {
     return best + 0.0 * b[bytes / 2];
 }
 
-std::unique_ptr<Simulation> Ring(int vortons, int tracers, int threads, bool fireBodies) {
+std::unique_ptr<Simulation> Ring(int vortons, int tracers, int threads, bool fireBodies,
+                                 VelocityMethod method = VelocityMethod::TreeGrid) {
     Settings s;
-    s.velocityMethod = VelocityMethod::TreeGrid;
+    s.velocityMethod = method;
+    s.poissonBoundary = PoissonBoundary::FreeSpace;
     s.mollify = 2.0f;
     s.threads = threads;
     s.viscosity = 0.01f;
@@ -116,18 +118,21 @@ std::unique_ptr<Simulation> Ring(int vortons, int tracers, int threads, bool fir
     return sim;
 }
 
-// Mean ms per step over `steps` after `warm` warm-up steps; optionally accumulates the phase times.
+// Median ms per step over `steps` after `warm` warm-up steps (the median: a shared 2-vCPU machine has
+// neighbours, and one preempted step must not move the figure); optionally the mean phase times.
 double MsPerStep(Simulation& sim, int warm, int steps, PhaseTimes* phases = nullptr) {
     for (int k = 0; k < warm; ++k) sim.Step(1.0f / 30.0f);
-    double total = 0;
+    std::vector<double> ms(std::size_t(std::max(steps, 1)));
     for (int k = 0; k < steps; ++k) {
         const double t0 = Now();
         sim.Step(1.0f / 30.0f);
-        total += Now() - t0;
+        ms[std::size_t(k)] = 1e3 * (Now() - t0);
         if (phases)
             for (int p = 0; p < PhaseTimes::kCount; ++p) phases->ms[p] += sim.LastPhaseTimes().ms[p] / steps;
     }
-    return 1e3 * total / steps;
+    std::sort(ms.begin(), ms.end());
+    const std::size_t m = ms.size();
+    return m % 2 ? ms[m / 2] : 0.5 * (ms[m / 2 - 1] + ms[m / 2]);
 }
 
 void Row(const char* metric, double value, const char* unit, const char* target) {
@@ -139,7 +144,7 @@ void Row(const char* metric, double value, const char* unit, const char* target)
 
 int RunPerf(bool quick) {
     std::printf("metric,value,unit,target\n");
-    const int steps = quick ? 5 : 20;
+    const int steps = quick ? 5 : 40;
 
     // 1. Direct kernel against the add/mul peak (same run, same core count: 1 thread each).
     const double peak = PeakFlops();
@@ -247,6 +252,11 @@ int RunPerf(bool quick) {
         char name[64];
         std::snprintf(name, sizeof name, "ms_step_solver_%dk", n / 1000);
         Row(name, MsPerStep(*sim, 1, quick ? 3 : 10), "ms", n == 16000 ? "<=7.4" : "<=64");
+        // The same with the Poisson solver (free-space boundary, mollify 2): at 64k vortons its velocity error
+        // is below 3 % (docs/results/speed_error.csv), so it is the fast path there.
+        auto poisson = Ring(n, 0, 2, false, VelocityMethod::Poisson);
+        std::snprintf(name, sizeof name, "ms_step_solver_%dk_poisson_free_space", n / 1000);
+        Row(name, MsPerStep(*poisson, 1, quick ? 3 : 10), "ms", n == 16000 ? "<=7.4" : "<=64");
     }
     // 5. Scale loads.
     {

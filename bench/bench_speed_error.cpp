@@ -106,7 +106,7 @@ struct Row {
 };
 
 Row Measure(const io::Scene& scene, const Settings& settings, const std::vector<VortonDesc>& v,
-            const std::vector<Vec3>& t, const std::vector<double>& ref, int steps) {
+            const std::vector<Vec3>& t, const std::vector<double>& ref, int steps, int jerkWindow) {
     Row row;
     Status st;
     auto sim = Simulation::Create(settings, &st);
@@ -138,7 +138,7 @@ Row Measure(const io::Scene& scene, const Settings& settings, const std::vector<
         const PhaseTimes& pt = sim->LastPhaseTimes();
         row.msVelocity += pt.ms[kPhaseGrid] + pt.ms[kPhaseTree] + pt.ms[kPhaseVelocity];
         const Diagnostics d = sim->ComputeDiagnostics();
-        if (d.jerkValid) {
+        if (d.jerkValid && k < jerkWindow) {  // the same window for every method (jerk decays in time)
             row.jerk += d.jerkMean;
             ++jerkSamples;
         }
@@ -186,7 +186,9 @@ int RunSpeedError(bool quick, const std::string& csvPath) {
                 s.viscosity = 0.0f;  // velocity solvers only: the same dynamics for every method
                 s.stretching = false;
                 if (!Apply(c, &s)) return 2;
-                const Row r = Measure(scene, s, v, t, ref, quadratic && n > 16000 ? std::min(steps, 8) : steps);
+                // Jerk over the first 8 steps at 64k for every method: the window direct-vortons can afford.
+                const int window = n > 16000 ? std::min(steps, 8) : steps;
+                const Row r = Measure(scene, s, v, t, ref, quadratic && n > 16000 ? window : steps, window);
                 if (c.method == "direct-vortons" && c.params == "mollify=off") baseJerk = r.jerk;
                 char line[512];
                 std::snprintf(line, sizeof line, "%s,%s,%s,%zu,%zu,%d,%.4f,%.4f,%.6g,%.6g,%.6g,%.4g\n", sceneName,
