@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "vorton/body.h"
 #include "vorton/math.h"
@@ -19,7 +20,18 @@
 namespace vorton::detail {
 
 inline Quat Normalized(Quat q) {
-    const float n = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
+    float n2 = q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z;
+    if (!(n2 < std::numeric_limits<float>::infinity() && n2 > 1e-30f)) {
+        // The squares overflowed (a body spun up to 1e25 rad/s: found by fuzzing, it normalised to the zero
+        // quaternion, which a snapshot then refused) or underflowed: rescale by the largest component first.
+        // Non-finite components stay non-finite, for the per-stage check to report.
+        const float m = std::max({std::fabs(q.w), std::fabs(q.x), std::fabs(q.y), std::fabs(q.z)});
+        if (m > 0.0f && m < std::numeric_limits<float>::infinity()) {
+            q = {q.w / m, q.x / m, q.y / m, q.z / m};
+            n2 = q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z;
+        }
+    }
+    const float n = std::sqrt(n2);
     return {q.w / n, q.x / n, q.y / n, q.z / n};
 }
 

@@ -11,6 +11,7 @@
 // tbb::parallel_invoke, the two halves added in fixed order (core/parallel.h ReduceHalving), so the
 // impulse has the same bits for any thread count; each task writes only its own tracers.
 #include <algorithm>
+#include <limits>
 #include <cmath>
 
 #include "bodies/bodies.h"
@@ -38,7 +39,8 @@ float TracerMass(Simulation::Impl& sim) {
                 ++active;
             }
         }
-        sim.tracerVolumeAuto = active ? float(vol / double(n)) : 0.0f;
+        // Capped at the largest float (tracers spread over 1e38 m gave inf; found by fuzzing).
+        sim.tracerVolumeAuto = active ? float(std::min(vol / double(n), double(std::numeric_limits<float>::max()))) : 0.0f;
     }
     return s.ambientDensity * sim.tracerVolumeAuto;
 }

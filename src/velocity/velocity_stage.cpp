@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/parallel.h"
 #include "core/timer.h"
@@ -95,7 +96,9 @@ void EvaluateVelocity(Simulation::Impl& sim, const Vec3Array& vpos, const Vec3Ar
     int active = 0;
     const double measure = vc.grid.CellMeasure(&active);
     const double h = active ? std::pow(measure, 1.0 / active) : 0.0;
-    vc.coreLength = s.mollify > 0.0f ? float(s.mollify * h) : 0.0f;
+    // Capped at the largest float: a huge grid times a huge L would be inf, which the snapshot of the state
+    // refuses (found by fuzzing); the field is the same (the core covers everything either way).
+    vc.coreLength = s.mollify > 0.0f ? float(std::min(double(s.mollify) * h, double(std::numeric_limits<float>::max()))) : 0.0f;
     BuildSources(vpos, sim.vort, sim.radius, vc.coreLength, &vc.sources);
     sim.times.ms[kPhaseGrid] += timer.Lap();
 

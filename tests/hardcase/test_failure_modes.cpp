@@ -253,3 +253,39 @@ TEST(HardFailure, HugeVortonRadiusStaysDefinedForEveryMethod) {
         }
     }
 }
+
+// Fuzzing regression (fuzz_api): a dynamic body spinning at 1e25 rad/s overflowed the squares in the
+// quaternion normalisation, the orientation became exactly zero (finite, so no check fired) and the
+// snapshot of that state was refused on restore. Now normalised by the largest component first.
+TEST(HardFailure, HugeBodySpinKeepsAUnitOrientationAndARestorableSnapshot) {
+    Settings s;
+    s.threads = 1;
+    std::vector<VortonDesc> v;
+    RingDesc ring;
+    ring.count = 100;
+    MakeRing(ring, s.ambientTemperature, &v);
+    Status st;
+    auto sim = Simulation::Create(s, &st);
+    ASSERT_TRUE(sim) << st.message;
+    ASSERT_TRUE(sim->AddVortons(v).ok());
+    BodyDesc b;
+    b.position = {3.0f, 0.0f, 0.0f};
+    b.angularVelocity = {1e25f, -3e24f, 2e25f};
+    BodyHandle h;
+    ASSERT_TRUE(sim->AddBody(b, &h).ok());
+    const StepStatus r = sim->Step(1.0f / 30);
+    if (!r.ok()) {
+        EXPECT_EQ(r.status.code, StatusCode::NonFinite) << r.status.message;  // reported, not hidden
+        return;
+    }
+    BodyState state;
+    ASSERT_TRUE(sim->GetBodyState(h, &state).ok());
+    const Quat q = state.orientation;
+    EXPECT_NEAR(double(q.w) * q.w + double(q.x) * q.x + double(q.y) * q.y + double(q.z) * q.z, 1.0, 1e-5);
+    std::vector<std::uint8_t> snap;
+    ASSERT_TRUE(sim->SaveSnapshot(&snap).ok());
+    const std::uint64_t hash = sim->StateHash();
+    const Status restored = sim->RestoreSnapshot(snap.data(), snap.size());
+    ASSERT_TRUE(restored.ok()) << restored.message;
+    EXPECT_EQ(sim->StateHash(), hash);
+}
