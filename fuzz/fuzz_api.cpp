@@ -47,7 +47,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     s.viscosity = r.Byte() % 2 ? r.Float() : 0.0f;
     // Always a capacity: without one an emitter with a huge rate * dt is allowed up to 2^30 particles, which
     // is what was asked but exceeds the fuzzer's memory limit (found by fuzzing: out-of-memory).
-    s.maxVortons = r.Byte() % 4 == 0 ? 64 : 2048;
+    s.maxVortons = r.Byte() % 4 == 0 ? 64 : 256;  // crowded vortons cost O(n^2) per PSE pass (fuzz_scene.cpp)
     s.maxTracers = 8192;
     Status st;
     auto sim = Simulation::Create(s, &st);

@@ -21,11 +21,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     // steps, one thread.
     scene.settings.threads = 1;
     Settings& s = scene.settings;
-    if (s.maxVortons == 0 || s.maxVortons > 1000) s.maxVortons = 1000;
-    if (s.maxTracers == 0 || s.maxTracers > 2000) s.maxTracers = 2000;
-    if (s.maxSubsteps > 4) s.maxSubsteps = 4;
+    // Vortons are capped low: 1000 vortons emitted into one small box with dt = 5 s (found by fuzzing) make
+    // the PSE stage take its 1024 crowding passes over all pairs in every sub-step, correct but ~10 s under
+    // ASan.
+    if (s.maxVortons == 0 || s.maxVortons > 128) s.maxVortons = 128;
+    if (s.maxTracers == 0 || s.maxTracers > 1000) s.maxTracers = 1000;
+    if (s.maxSubsteps > 2) s.maxSubsteps = 2;
     Status cs;
-    auto sim = io::CreateSimulation(scene, 200, 200, &cs);
+    auto sim = io::CreateSimulation(scene, 100, 200, &cs);
     if (!sim) return 0;
     for (int k = 0; k < 3; ++k) {
         const StepStatus ss = sim->Step(scene.dt);
