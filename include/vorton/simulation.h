@@ -77,7 +77,8 @@ class Simulation {
 public:
     /// Validates `settings`; on error returns nullptr and fills *status. With `hostArena` all parallel
     /// work runs in the host's arena (which must outlive the simulation); otherwise the simulation owns an
-    /// arena with settings.threads workers. The library never creates a tbb::global_control.
+    /// arena with settings.threads workers. The library never changes TBB's process-wide limits (that
+    /// is the application's call).
     static std::unique_ptr<Simulation> Create(const Settings& settings, Status* status,
                                               tbb::task_arena* hostArena = nullptr);
     ~Simulation();

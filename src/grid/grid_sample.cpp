@@ -58,11 +58,8 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void SampleBlock16(
         for (int l = 0; l < kLanes; ++l) in[l] &= int(p[a][l] >= lo) & int(p[a][l] <= hi);
         for (int l = 0; l < kLanes; ++l) {
             const float t = (p[a][l] - lo) / cell;
-            // i = clamp(floor(t), 0, nodes - 2): floor commutes with the integer clamp and t >= 0 after
-            // it, so truncation is floor; the operand order sends a NaN t to 0.
-            const int i = int(std::max(0.0f, std::min(t, top)));
-            const float fr = t - float(i);
-            f[a][l] = std::min(std::max(fr, 0.0f), 1.0f);  // std::clamp(fr, 0, 1)
+            const int i = StencilNode(t, top);
+            f[a][l] = StencilFraction(t, i);
             base[l] += i * stride;
         }
     }

@@ -43,8 +43,8 @@ void AllowedRange(std::vector<float>& scratch, float* allowLo, float* allowHi) {
 // fraction of a percent is plenty, and an exact selection over 256k tracers cost more than the sampling.
 constexpr std::size_t kQuantileSample = 16384;
 
-// Bounding box of the points inside the allowed box, per fixed chunk in parallel. min/max are exact, so
-// the result is the serial one for any thread count.
+// Bounding box of the points inside the allowed box, a deterministic parallel reduction (min/max are
+// exact anyway, so the result is the serial one for any thread count).
 struct Box {
     float lo[3], hi[3];
     bool empty = true;
@@ -63,21 +63,22 @@ struct Box {
 };
 
 Box BulkBox(const Vec3Array& p, const float allowLo[3], const float allowHi[3]) {
-    constexpr std::size_t kChunk = 16384;
-    std::vector<Box> part((p.size() + kChunk - 1) / kChunk);
-    ParallelChunks(p.size(), kChunk, [&](std::size_t b, std::size_t e) {
-        Box box;
-        for (std::size_t i = b; i < e; ++i) {
-            const float c[3] = {p.x[i], p.y[i], p.z[i]};
-            bool in = true;
-            for (int a = 0; a < 3; ++a) in = in && c[a] >= allowLo[a] && c[a] <= allowHi[a];
-            if (in) box.Add(c);
-        }
-        part[b / kChunk] = box;
-    });
-    Box all;
-    for (const Box& b : part) all.Add(b);
-    return all;
+    return ReduceHalving<Box>(
+        0, p.size(), 16384,
+        [&](std::size_t b, std::size_t e) {
+            Box box;
+            for (std::size_t i = b; i < e; ++i) {
+                const float c[3] = {p.x[i], p.y[i], p.z[i]};
+                bool in = true;
+                for (int a = 0; a < 3; ++a) in = in && c[a] >= allowLo[a] && c[a] <= allowHi[a];
+                if (in) box.Add(c);
+            }
+            return box;
+        },
+        [](Box l, const Box& r) {
+            l.Add(r);
+            return l;
+        });
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 // central-difference Jacobian (one-sided at the faces), all exact on linear fields.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -13,6 +14,13 @@
 #include "vorton/math.h"
 
 namespace vorton::detail {
+
+/// One axis of a trilinear stencil from t = (x - min) / cell (in cells): the lower node
+/// clamp(floor(t), 0, top) with top = nodes - 2, and the fraction clamp(t - i, 0, 1). floor commutes with
+/// the integer clamp and t >= 0 after it, so truncation is floor (no libm call; vectorises); the operand
+/// order sends a NaN t to node 0. Shared by StencilAt, the vectorised sampler and the tracer scalars.
+inline int StencilNode(float t, float top) { return int(std::max(0.0f, std::min(t, top))); }
+inline float StencilFraction(float t, int i) { return std::min(std::max(t - float(i), 0.0f), 1.0f); }
 
 /// Trilinear stencil of one point: 8 node indices and weights (weights sum to 1).
 struct Stencil {
@@ -54,12 +62,8 @@ struct UniformGrid {
                 continue;
             }
             const float t = (p[a] - min[a]) / cell[a];
-            // i = clamp(floor(t), 0, nodes - 2) without a floor call (floor commutes with the integer
-            // clamp; t >= 0 after it, so truncation is floor); a NaN t lands on 0.
-            const float tc = t > 0.0f ? (t < float(nodes[a] - 2) ? t : float(nodes[a] - 2)) : 0.0f;
-            const int i = int(tc);
-            const float fr = t - float(i);
-            f[a] = fr < 0.0f ? 0.0f : (fr > 1.0f ? 1.0f : fr);  // std::clamp(fr, 0, 1)
+            const int i = StencilNode(t, float(nodes[a] - 2));
+            f[a] = StencilFraction(t, i);
             base += std::size_t(i) * axisStride[a];
             stride[a] = axisStride[a];
         }

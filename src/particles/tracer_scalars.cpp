@@ -174,9 +174,8 @@ void SampleTracerScalars(Simulation::Impl& s) {
                 int i0[3];
                 float f[3];
                 for (int a = 0; a < 3; ++a) {
-                    // clamp(floor(t), 0, n - 2) without a floor call (see UniformGrid::StencilAt).
-                    i0[a] = int(std::max(0.0f, std::min(t[a], float(n3[a] - 2))));
-                    f[a] = std::clamp(t[a] - float(i0[a]), 0.0f, 1.0f);
+                    i0[a] = StencilNode(t[a], float(n3[a] - 2));
+                    f[a] = StencilFraction(t[a], i0[a]);
                 }
                 const std::size_t base = gr.Index(i0[0], i0[1], i0[2]);
                 const std::size_t sy = std::size_t(nx), sz = std::size_t(nx) * std::size_t(ny);
