@@ -289,3 +289,42 @@ TEST(HardFailure, HugeBodySpinKeepsAUnitOrientationAndARestorableSnapshot) {
     ASSERT_TRUE(restored.ok()) << restored.message;
     EXPECT_EQ(sim->StateHash(), hash);
 }
+
+// Fuzzing regression (fuzz_api): particles spread over 1e37 m saturate two derived scalars — the mollified
+// core L·h (L = 100) and the automatic tracer volume with a body present — to inf. The step was fine (a core
+// covering everything gives the same field) but the snapshot of that state was refused on restore. Both are
+// now capped at the largest float: the state must save, restore and keep its hash.
+TEST(HardFailure, SaturatedScalarsKeepTheSnapshotRestorable) {
+    Settings s;
+    s.threads = 1;
+    s.mollify = 100.0f;
+    std::vector<VortonDesc> v;
+    std::vector<Vec3> t;
+    for (int i = 0; i < 5; ++i)
+        for (int j = 0; j < 5; ++j)
+            for (int k = 0; k < 5; ++k) {
+                const Vec3 x{1e37f * float(i - 2), 1e37f * float(j - 2), 1e37f * float(k - 2)};
+                VortonDesc d;
+                d.position = x;
+                d.vorticity = {0.0f, 0.0f, 1.0f};
+                v.push_back(d);
+                t.push_back(x * 10.0f);
+            }
+    Status st;
+    auto sim = Simulation::Create(s, &st);
+    ASSERT_TRUE(sim) << st.message;
+    ASSERT_TRUE(sim->AddVortons(v).ok());
+    ASSERT_TRUE(sim->AddTracers(t).ok());
+    BodyDesc b;
+    b.mode = BodyMode::Fixed;
+    b.position = {5e36f, 5e36f, 5e36f};
+    ASSERT_TRUE(sim->AddBody(b).ok());
+    const StepStatus r = sim->Step(1.0f / 30);
+    ASSERT_TRUE(r.ok()) << r.status.message;
+    std::vector<std::uint8_t> snap;
+    ASSERT_TRUE(sim->SaveSnapshot(&snap).ok());
+    const std::uint64_t hash = sim->StateHash();
+    const Status restored = sim->RestoreSnapshot(snap.data(), snap.size());
+    ASSERT_TRUE(restored.ok()) << restored.message;
+    EXPECT_EQ(sim->StateHash(), hash);
+}
