@@ -46,7 +46,7 @@ target_include_directories(vorton
     PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(vorton PUBLIC TBB::tbb PRIVATE Eigen3::Eigen $<BUILD_INTERFACE:vorton_options>)
 # Determinism: no FMA contraction (bits must not depend on the ISA), errno-free math so sqrt vectorises.
-target_compile_options(vorton PRIVATE -ffp-contract=off -fno-math-errno)
+target_compile_options(vorton PRIVATE -ffp-contract=off -fno-math-errno -fno-trapping-math)
 target_compile_definitions(vorton PRIVATE EIGEN_MPL2_ONLY)
 set_target_properties(vorton PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

@@ -140,6 +140,13 @@ void Row(const char* metric, double value, const char* unit, const char* target)
     std::fflush(stdout);
 }
 
+// One comment line with the mean ms of each phase (PhaseTimes::Name order).
+void PrintPhases(const char* load, const PhaseTimes& ph) {
+    std::printf("# %s phases:", load);
+    for (int p = 0; p < PhaseTimes::kCount; ++p) std::printf(" %s=%.2f", PhaseTimes::Name(p), ph.ms[p]);
+    std::printf("\n");
+}
+
 }  // namespace
 
 int RunPerf(bool quick) {
@@ -193,9 +200,7 @@ int RunPerf(bool quick) {
         auto sim2 = Ring(1000, 256000, 2, false);
         PhaseTimes ph;
         ms2 = MsPerStep(*sim2, 2, steps, &ph);
-        std::printf("# reference load phases (2 threads):");
-        for (int p = 0; p < PhaseTimes::kCount; ++p) std::printf(" %s=%.2f", PhaseTimes::Name(p), ph.ms[p]);
-        std::printf("\n");
+        PrintPhases("reference load (2 threads)", ph);
         Row("speedup_2_threads", ms1 / ms2, "ratio", ">=1.7");
         Row("ms_step_reference_load", ms2, "ms", "<=6");
     }
@@ -203,9 +208,7 @@ int RunPerf(bool quick) {
         auto sim = Ring(1000, 256000, 2, true);
         PhaseTimes ph;
         Row("ms_step_reference_load_fire_bodies", MsPerStep(*sim, 2, steps, &ph), "ms", "<=6");
-        std::printf("# fire+bodies phases:");
-        for (int p = 0; p < PhaseTimes::kCount; ++p) std::printf(" %s=%.2f", PhaseTimes::Name(p), ph.ms[p]);
-        std::printf("\n");
+        PrintPhases("fire+bodies", ph);
     }
     // Body coupling (issue 5): 50k tracers and 4 bodies (dynamic sphere, spinning fixed sphere, kinematic
     // sphere moved by the host each step, dynamic box) against the same load without bodies.
@@ -251,12 +254,16 @@ int RunPerf(bool quick) {
         auto sim = Ring(n, 0, 2, false);
         char name[64];
         std::snprintf(name, sizeof name, "ms_step_solver_%dk", n / 1000);
-        Row(name, MsPerStep(*sim, 1, quick ? 3 : 10), "ms", n == 16000 ? "<=7.4" : "<=64");
+        PhaseTimes ph;
+        Row(name, MsPerStep(*sim, 1, quick ? 3 : 10, &ph), "ms", n == 16000 ? "<=7.4" : "<=64");
+        PrintPhases(name, ph);
         // The same with the Poisson solver (free-space boundary, mollify 2): at 64k vortons its velocity error
         // is below 3 % (docs/results/speed_error.csv), so it is the fast path there.
         auto poisson = Ring(n, 0, 2, false, VelocityMethod::Poisson);
         std::snprintf(name, sizeof name, "ms_step_solver_%dk_poisson_free_space", n / 1000);
-        Row(name, MsPerStep(*poisson, 1, quick ? 3 : 10), "ms", n == 16000 ? "<=7.4" : "<=64");
+        PhaseTimes pp;
+        Row(name, MsPerStep(*poisson, 1, quick ? 3 : 10, &pp), "ms", n == 16000 ? "<=7.4" : "<=64");
+        PrintPhases(name, pp);
     }
     // 5. Scale loads.
     {

@@ -194,7 +194,8 @@ StepStatus Simulation::Step(float dt) {
             const Settings& set = s.settings;
             int sub = 0, subs = 1;
             auto stage = [&](const char* name, unsigned groups) {
-                if (result.ok()) result.status = CheckFinite(s, groups, name, sub, subs);
+                if (result.ok()) result.status = CheckFinite(s, groups & ~s.verifiedFinite, name, sub, subs);
+                s.verifiedFinite = 0;
                 return result.ok();
             };
             // 3-5. Physics stages in pipeline order (src/physics). A disabled stage is skipped entirely: no

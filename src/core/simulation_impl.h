@@ -48,6 +48,7 @@ struct VelocityContext {
     detail::Vec3Array nodePositions;
     detail::Vec3Array nodeVelocity;    ///< Valid when hasNodeVelocity.
     bool hasNodeVelocity = false;
+    detail::PackedField packedVelocity;  ///< nodeVelocity packed for sampling (grid methods, tracers).
     std::vector<float> nodeJacobian[9];  ///< d u_a / d x_b at nodes (stretching), when computed.
     bool hasNodeJacobian = false;
     detail::TreeCodePtr tree;
@@ -109,6 +110,9 @@ struct Simulation::Impl {
     VelocityContext velocity;
     detail::Vec3Array midPos, midTracerPos, vel0, tracerVel0;  ///< Midpoint integrator scratch.
     PhaseTimes times;
+    /// Check groups (core/finite.h) the last stage verified in its own pass over what it wrote (tracer
+    /// sampling, tracer advection); the finiteness check after the stage skips them, then clears this.
+    unsigned verifiedFinite = 0;
     detail::PhysicsScratch physics;  ///< Scratch of stretching, baroclinic, combustion, PSE (src/physics).
 };
 

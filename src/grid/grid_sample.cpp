@@ -4,14 +4,18 @@
 // identical to UniformGrid::StencilAt + Interpolate, so the bits equal the scalar path on every ISA.
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 
 #include "grid/uniform_grid.h"
+
+#include "core/parallel.h"
 
 namespace vorton::detail {
 
 namespace {
 
 constexpr int kLanes = 16;
+typedef float V4 __attribute__((vector_size(16)));  // x, y, z, 0 of one packed node
 
 struct GridConstants {
     float min[3], cell[3], max[3], top[3];
@@ -36,77 +40,134 @@ GridConstants Constants(const UniformGrid& g) {
     return k;
 }
 
-// 16 points (p*[0..15]) -> out*[l] for the inside ones, outside[l] = 1 for the others (l < count).
-__attribute__((target_clones("avx512f", "avx2", "default"))) void SampleBlock16(
-    const GridConstants& k, const float* __restrict fx, const float* __restrict fy, const float* __restrict fz,
-    const float* __restrict px, const float* __restrict py, const float* __restrict pz, int count,
-    float* __restrict ox, float* __restrict oy, float* __restrict oz, std::uint8_t* __restrict outside) {
-    float f[3][kLanes];
-    int base[kLanes], in[kLanes];
+// One axis of the stencil for 16 lanes: node index times the axis stride added to base, fraction in f, and
+// the inside test folded into in. Plain value selects (no std::min/max references) so that the loop
+// if-converts and vectorises; the selects are exactly StencilNode / StencilFraction.
+inline __attribute__((always_inline)) void StencilAxis16(const float* __restrict p, float lo, float hi, float cell,
+                                                         float top, int stride, float* __restrict f,
+                                                         int* __restrict base, int* __restrict in) {
+    for (int l = 0; l < kLanes; ++l) {
+        const float x = p[l];
+        in[l] &= int(x >= lo) & int(x <= hi);
+        const float t = (x - lo) / cell;
+        const float c0 = top < t ? top : t;       // std::min(t, top)
+        const int i = int(0.0f < c0 ? c0 : 0.0f);  // std::max(0.0f, .): a NaN t gives node 0
+        const float d = t - float(i);
+        const float d0 = d < 0.0f ? 0.0f : d;      // std::max(d, 0.0f)
+        f[l] = 1.0f < d0 ? 1.0f : d0;              // std::min(., 1.0f)
+        base[l] += i * stride;
+    }
+}
+
+// 16 points (p*[0..15]) -> out*[l] for the inside ones, outside[l] = 1 for the others (l < count). Each lane
+// sums its 8 corners in Stencil order (c = di + 2 dj + 4 dk) from 0, exactly as Interpolate does. Returns
+// the number of outside points and, in bit 8, whether a value written was not finite (the finiteness check
+// of the sampled velocity, done here while the values are in registers instead of in a pass of its own).
+__attribute__((target_clones("avx512f", "avx2", "default"))) unsigned SampleBlock16(
+    const GridConstants& k, const float* __restrict field, const float* __restrict px, const float* __restrict py,
+    const float* __restrict pz, int count, float* __restrict ox, float* __restrict oy, float* __restrict oz,
+    std::uint8_t* __restrict outside) {
+    alignas(64) float f[3][kLanes];
+    alignas(64) int base[kLanes], in[kLanes];
     for (int l = 0; l < kLanes; ++l) {
         base[l] = 0;
         in[l] = 1;
     }
     const float* p[3] = {px, py, pz};
     for (int a = 0; a < 3; ++a) {
-        if (k.collapsed[a]) {
+        if (k.collapsed[a])
             for (int l = 0; l < kLanes; ++l) f[a][l] = 0.0f;
-            continue;
-        }
-        const float lo = k.min[a], hi = k.max[a], cell = k.cell[a], top = k.top[a];
-        const int stride = k.stride[a];
-        for (int l = 0; l < kLanes; ++l) in[l] &= int(p[a][l] >= lo) & int(p[a][l] <= hi);
-        for (int l = 0; l < kLanes; ++l) {
-            const float t = (p[a][l] - lo) / cell;
-            const int i = StencilNode(t, top);
-            f[a][l] = StencilFraction(t, i);
-            base[l] += i * stride;
-        }
+        else
+            StencilAxis16(p[a], k.min[a], k.max[a], k.cell[a], k.top[a], k.stride[a], f[a], base, in);
     }
-    float rx[kLanes], ry[kLanes], rz[kLanes];
-    for (int l = 0; l < kLanes; ++l) rx[l] = ry[l] = rz[l] = 0.0f;
-    for (int c = 0; c < 8; ++c) {
-        const bool di = c & 1, dj = (c >> 1) & 1, dk = c >> 2;
-        const int off = k.offset[c];
+    // Corner weights across the lanes (vectorised), then per lane one 16-byte load per corner of the
+    // packed x, y, z, 0 node: the three components are summed side by side in Interpolate's order.
+    alignas(64) float w[8][kLanes];
+    for (int c = 0; c < 8; ++c)
         for (int l = 0; l < kLanes; ++l) {
-            const float wx = di ? f[0][l] : 1.0f - f[0][l];
-            const float wy = dj ? f[1][l] : 1.0f - f[1][l];
-            const float wz = dk ? f[2][l] : 1.0f - f[2][l];
-            const float w = wx * wy * wz;
-            const int idx = base[l] + off;
-            rx[l] += w * fx[idx];
-            ry[l] += w * fy[idx];
-            rz[l] += w * fz[idx];
+            const float wx = c & 1 ? f[0][l] : 1.0f - f[0][l];
+            const float wy = (c >> 1) & 1 ? f[1][l] : 1.0f - f[1][l];
+            const float wz = c >> 2 ? f[2][l] : 1.0f - f[2][l];
+            w[c][l] = wx * wy * wz;
         }
+    int off[8];
+    for (int c = 0; c < 8; ++c) off[c] = 4 * k.offset[c];
+    alignas(64) float rx[kLanes], ry[kLanes], rz[kLanes];
+    for (int l = 0; l < kLanes; ++l) {
+        const float* node = field + 4 * std::size_t(unsigned(base[l]));
+        V4 acc = {0.0f, 0.0f, 0.0f, 0.0f};
+#pragma GCC unroll 8
+        for (int c = 0; c < 8; ++c) {
+            V4 v;
+            std::memcpy(&v, node + off[c], sizeof v);
+            acc += w[c][l] * v;
+        }
+        rx[l] = acc[0];
+        ry[l] = acc[1];
+        rz[l] = acc[2];
     }
+    unsigned outs = 0, bad = 0;
     for (int l = 0; l < count; ++l) {
         outside[l] = std::uint8_t(!in[l]);
+        outs += unsigned(!in[l]);
         if (in[l]) {
             ox[l] = rx[l];
             oy[l] = ry[l];
             oz[l] = rz[l];
+            bad |= unsigned(!IsFinite(Vec3{rx[l], ry[l], rz[l]}));
         }
     }
+    return outs | bad << 8;
 }
 
 }  // namespace
 
-void InterpolateRange(const UniformGrid& g, const Vec3Array& field, const Vec3Array& p, std::size_t begin,
-                      std::size_t end, Vec3Array* out, std::uint8_t* outside) {
-    if (g.NodeCount() >= (std::size_t(1) << 31)) {  // int indices below; a grid this large never fits anyway
+void PackField(const Vec3Array& field, PackedField* out) {
+    const std::size_t n = field.size();
+    out->xyz0.resize(4 * n);
+    float* d = out->xyz0.data();
+    ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i) {
+            d[4 * i] = field.x[i];
+            d[4 * i + 1] = field.y[i];
+            d[4 * i + 2] = field.z[i];
+            d[4 * i + 3] = 0.0f;
+        }
+    });
+}
+
+SampleCount InterpolateRange(const UniformGrid& g, const PackedField& field, const Vec3Array& p, std::size_t begin,
+                             std::size_t end, Vec3Array* out, std::uint8_t* outside) {
+    SampleCount n;
+    const float* f4 = field.xyz0.data();
+    if (g.NodeCount() >= (std::size_t(1) << 29)) {  // int offsets below; a grid this large never fits anyway
         for (std::size_t i = begin; i < end; ++i) {
             const Vec3 x = p.get(i);
             outside[i] = !g.Contains(x);
-            if (!outside[i]) out->set(i, Interpolate(g, field, x));
+            n.outside += outside[i];
+            if (outside[i]) continue;
+            const Stencil st = g.StencilAt(x);
+            Vec3 u{0, 0, 0};
+            for (int c = 0; c < 8; ++c) {
+                const float* node = f4 + 4 * st.index[c];
+                u.x += st.weight[c] * node[0];
+                u.y += st.weight[c] * node[1];
+                u.z += st.weight[c] * node[2];
+            }
+            out->set(i, u);
+            n.nonFinite |= !IsFinite(u);
         }
-        return;
+        return n;
     }
     const GridConstants k = Constants(g);
+    auto add = [&n](unsigned r) {
+        n.outside += r & 0xffu;
+        n.nonFinite |= r >> 8;
+    };
     std::size_t i = begin;
     for (; i + kLanes <= end; i += kLanes)
-        SampleBlock16(k, field.x.data(), field.y.data(), field.z.data(), &p.x[i], &p.y[i], &p.z[i], kLanes,
-                      &out->x[i], &out->y[i], &out->z[i], &outside[i]);
-    if (i == end) return;
+        add(SampleBlock16(k, f4, &p.x[i], &p.y[i], &p.z[i], kLanes, &out->x[i], &out->y[i], &out->z[i], &outside[i]));
+    if (i == end) return n;
     // Tail: padded copies (padding at the grid's first node, which is inside and never stored).
     float px[kLanes], py[kLanes], pz[kLanes], ox[kLanes], oy[kLanes], oz[kLanes];
     std::uint8_t flags[kLanes];
@@ -116,11 +177,12 @@ void InterpolateRange(const UniformGrid& g, const Vec3Array& field, const Vec3Ar
         py[l] = l < count ? p.y[i + l] : g.min.y;
         pz[l] = l < count ? p.z[i + l] : g.min.z;
     }
-    SampleBlock16(k, field.x.data(), field.y.data(), field.z.data(), px, py, pz, count, ox, oy, oz, flags);
+    add(SampleBlock16(k, f4, px, py, pz, count, ox, oy, oz, flags));
     for (int l = 0; l < count; ++l) {
         outside[i + l] = flags[l];
         if (!flags[l]) out->set(i + l, {ox[l], oy[l], oz[l]});
     }
+    return n;
 }
 
 }  // namespace vorton::detail

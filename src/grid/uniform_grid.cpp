@@ -39,9 +39,10 @@ void AllowedRange(std::vector<float>& scratch, float* allowLo, float* allowHi) {
 }
 
 // Quantiles are estimated from at most this many points (a fixed stride through the points, so the
-// sample depends only on the input): the allowed box is 9x the quantile box, an estimate within a
-// fraction of a percent is plenty, and an exact selection over 256k tracers cost more than the sampling.
-constexpr std::size_t kQuantileSample = 16384;
+// sample depends only on the input): the allowed box is 9x the quantile box, and the 1 % quantile of 4096
+// samples is within 0.2 % of rank of the exact one, plenty. (nth_element is branchy: with 16384 samples
+// the selection alone cost 0.4 ms per step of the 256k-tracer reference load.)
+constexpr std::size_t kQuantileSample = 4096;
 
 // Bounding box of the points inside the allowed box, a deterministic parallel reduction (min/max are
 // exact anyway, so the result is the serial one for any thread count).
@@ -62,16 +63,41 @@ struct Box {
     }
 };
 
+// Branch-free over 16 lanes (each lane keeps its own min/max, combined at the end; min/max are exact, so
+// this is the serial box): a tracer-heavy step reads 3 MB here.
 Box BulkBox(const Vec3Array& p, const float allowLo[3], const float allowHi[3]) {
+    constexpr int kLanes = 16;
+    constexpr float kInf = std::numeric_limits<float>::infinity();
     return ReduceHalving<Box>(
         0, p.size(), 16384,
         [&](std::size_t b, std::size_t e) {
+            float lo[3][kLanes], hi[3][kLanes];
+            for (int a = 0; a < 3; ++a)
+                for (int l = 0; l < kLanes; ++l) {
+                    lo[a][l] = kInf;
+                    hi[a][l] = -kInf;
+                }
+            const float* c[3] = {p.x.data(), p.y.data(), p.z.data()};
+            auto lane = [&](std::size_t i, int l) {
+                const float x = c[0][i], y = c[1][i], z = c[2][i];
+                const bool in = (x >= allowLo[0]) & (x <= allowHi[0]) & (y >= allowLo[1]) & (y <= allowHi[1]) &
+                                (z >= allowLo[2]) & (z <= allowHi[2]);
+                const float v[3] = {x, y, z};
+                for (int a = 0; a < 3; ++a) {  // & (not &&): no branch, so the lane loop vectorises
+                    lo[a][l] = in & (v[a] < lo[a][l]) ? v[a] : lo[a][l];
+                    hi[a][l] = in & (v[a] > hi[a][l]) ? v[a] : hi[a][l];
+                }
+            };
+            std::size_t i = b;
+            for (; i + kLanes <= e; i += kLanes)
+                for (int l = 0; l < kLanes; ++l) lane(i + l, l);
+            for (int l = 0; i < e; ++i, ++l) lane(i, l);
             Box box;
-            for (std::size_t i = b; i < e; ++i) {
-                const float c[3] = {p.x[i], p.y[i], p.z[i]};
-                bool in = true;
-                for (int a = 0; a < 3; ++a) in = in && c[a] >= allowLo[a] && c[a] <= allowHi[a];
-                if (in) box.Add(c);
+            for (int l = 0; l < kLanes; ++l) {
+                if (!(lo[0][l] <= hi[0][l])) continue;  // no point in this lane
+                const float a[3] = {lo[0][l], lo[1][l], lo[2][l]}, z[3] = {hi[0][l], hi[1][l], hi[2][l]};
+                box.Add(a);
+                box.Add(z);
             }
             return box;
         },

@@ -102,10 +102,22 @@ inline Vec3 Interpolate(const UniformGrid& g, const Vec3Array& field, Vec3 p) {
     }
     return r;
 }
+/// What one InterpolateRange call found: points outside the grid, and whether a value written was not
+/// finite (then the caller's finiteness check must scan the output).
+struct SampleCount {
+    std::size_t outside = 0;
+    bool nonFinite = false;
+};
+/// A node field packed as x, y, z, 0 per node, so that the vectorised sampler reads a stencil corner with
+/// one 16-byte load instead of three gathers (PackField: parallel, fixed chunks).
+struct PackedField {
+    std::vector<float> xyz0;
+};
+void PackField(const Vec3Array& field, PackedField* out);
 /// Interpolate(g, field, p[i]) into out[i] for i in [begin, end) and points inside the grid (Contains);
 /// the others are left unwritten and flagged outside[i] = 1 (inside ones 0). Vectorised across points
 /// with the same per-lane arithmetic as Interpolate: the same bits on every ISA (grid_sample.cpp).
-void InterpolateRange(const UniformGrid& g, const Vec3Array& field, const Vec3Array& p, std::size_t begin,
+SampleCount InterpolateRange(const UniformGrid& g, const PackedField& field, const Vec3Array& p, std::size_t begin,
                       std::size_t end, Vec3Array* out, std::uint8_t* outside);
 float InterpolateScalar(const UniformGrid& g, const std::vector<float>& field, Vec3 p);
 

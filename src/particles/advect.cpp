@@ -3,22 +3,38 @@
 // evaluates again at x + u dt/2 (second order) and moves with that velocity.
 #include "particles/advect.h"
 
+#include <cstdint>
+#include <cstring>
+
+#include "core/finite.h"
 #include "core/parallel.h"
 #include "core/timer.h"
 #include "velocity/velocity_stage.h"
 
 namespace vorton::detail {
 
-void Axpy(const Vec3Array& x, const Vec3Array& u, float s, Vec3Array* out) {
+bool Axpy(const Vec3Array& x, const Vec3Array& u, float s, Vec3Array* out) {
     const std::size_t n = x.size();
     out->resize(n);
-    ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
+    // The finiteness of what is written is checked in the same pass (branch-free exponent test, as in
+    // FirstNonFinite): the values are in registers, a separate scan would read the arrays again.
+    auto leaf = [&](std::size_t b, std::size_t e) {
+        std::uint32_t bad = 0;
         for (std::size_t i = b; i < e; ++i) {
-            out->x[i] = x.x[i] + u.x[i] * s;
-            out->y[i] = x.y[i] + u.y[i] * s;
-            out->z[i] = x.z[i] + u.z[i] * s;
+            const float px = x.x[i] + u.x[i] * s, py = x.y[i] + u.y[i] * s, pz = x.z[i] + u.z[i] * s;
+            out->x[i] = px;
+            out->y[i] = py;
+            out->z[i] = pz;
+            std::uint32_t bx, by, bz;
+            std::memcpy(&bx, &px, 4);
+            std::memcpy(&by, &py, 4);
+            std::memcpy(&bz, &pz, 4);
+            bad |= std::uint32_t((bx & 0x7f800000u) == 0x7f800000u) | std::uint32_t((by & 0x7f800000u) == 0x7f800000u) |
+                   std::uint32_t((bz & 0x7f800000u) == 0x7f800000u);
         }
-    });
+        return bad;
+    };
+    return ReduceHalving<std::uint32_t>(0, n, 8192, leaf, [](std::uint32_t l, std::uint32_t r) { return l | r; }) == 0;
 }
 
 void Advect(Simulation::Impl& sim, float dt) {
@@ -31,8 +47,9 @@ void Advect(Simulation::Impl& sim, float dt) {
     PhaseTimer timer;
     Axpy(sim.pos, sim.vel, dt, &sim.pos);
     sim.times.ms[kPhaseAdvectVortons] += timer.Lap();
-    Axpy(sim.tracerPos, sim.tracerVel, dt, &sim.tracerPos);
+    const bool finite = Axpy(sim.tracerPos, sim.tracerVel, dt, &sim.tracerPos);
     sim.times.ms[kPhaseAdvectTracers] += timer.Lap();
+    sim.verifiedFinite = finite ? unsigned(kCheckTracerPos) : 0u;
 }
 
 }  // namespace vorton::detail

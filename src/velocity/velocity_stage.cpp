@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/finite.h"
 #include "core/parallel.h"
 #include "core/timer.h"
 #include "velocity/direct.h"
@@ -49,25 +50,36 @@ void EvaluateAt(Simulation::Impl& sim, const SourceSet& src, bool useTree, const
         DirectVelocity(src, targets, u);
 }
 
-// Samples the node velocity at particles; those outside the velocity grid are evaluated directly.
-void SampleParticles(Simulation::Impl& sim, const Vec3Array& p, Vec3Array* u) {
+// Samples the node velocity at particles; those outside the velocity grid are evaluated directly. Returns
+// true when every value written is finite (checked in the sampling pass: no separate scan of the output).
+bool SampleParticles(Simulation::Impl& sim, const Vec3Array& p, Vec3Array* u) {
     VelocityContext& vc = sim.velocity;
     const std::size_t n = p.size();
     u->resize(n);
     std::vector<std::uint8_t>& outside = vc.outsideFlags;
     outside.resize(n);
-    ParallelChunks(n, 2048, [&](std::size_t b, std::size_t e) {
-        InterpolateRange(vc.velocityGrid, vc.nodeVelocity, p, b, e, u, outside.data());
-    });
+    const SampleCount count = ReduceHalving<SampleCount>(
+        0, n, 8192, [&](std::size_t b, std::size_t e) { return InterpolateRange(vc.velocityGrid, vc.packedVelocity, p, b, e, u, outside.data()); },
+        [](SampleCount l, const SampleCount& r) {
+            l.outside += r.outside;
+            l.nonFinite |= r.nonFinite;
+            return l;
+        });
     vc.outsideIndex.clear();
+    if (count.outside == 0) return !count.nonFinite;
     for (std::size_t i = 0; i < n; ++i)
         if (outside[i]) vc.outsideIndex.push_back(std::uint32_t(i));
-    if (vc.outsideIndex.empty()) return;
     Vec3Array& t = vc.scratchTargets;
     t.resize(vc.outsideIndex.size());
     for (std::size_t o = 0; o < vc.outsideIndex.size(); ++o) t.set(o, p.get(vc.outsideIndex[o]));
     DirectVelocity(vc.sources, t, &vc.scratchVelocity);
-    for (std::size_t o = 0; o < vc.outsideIndex.size(); ++o) u->set(vc.outsideIndex[o], vc.scratchVelocity.get(o));
+    bool finite = !count.nonFinite;
+    for (std::size_t o = 0; o < vc.outsideIndex.size(); ++o) {
+        const Vec3 v = vc.scratchVelocity.get(o) + sim.settings.ambientVelocity;  // outliers: no node, so no ambient yet
+        u->set(vc.outsideIndex[o], v);
+        finite = finite && IsFinite(v);
+    }
+    return finite;
 }
 
 void AddAmbient(Vec3 w, Vec3Array* u) {
@@ -129,21 +141,22 @@ void EvaluateVelocity(Simulation::Impl& sim, const Vec3Array& vpos, const Vec3Ar
         EvaluateAt(sim, *src, tree, vc.nodePositions, &vc.nodeVelocity);
         vc.hasNodeVelocity = true;
     }
-    if (vc.hasNodeVelocity) AddAmbient(s.ambientVelocity, &vc.nodeVelocity);
+    if (vc.hasNodeVelocity) {
+        AddAmbient(s.ambientVelocity, &vc.nodeVelocity);
+        if (IsGridMethod(m) || (haveTracers && ut)) PackField(vc.nodeVelocity, &vc.packedVelocity);
+    }
 
     // 4. Velocity at the vortons: evaluated there, or sampled from the grid.
     if (IsGridMethod(m)) {
         SampleParticles(sim, vpos, uv);
-        // Outliers were summed directly without ambient flow; add it to them only.
-        for (std::uint32_t i : vc.outsideIndex) uv->add(i, s.ambientVelocity);
     } else {
         EvaluateAt(sim, vc.sources, tree, vpos, uv);
         AddAmbient(s.ambientVelocity, uv);
     }
-    // 5. Tracers always sample the grid (outside it: direct).
-    if (haveTracers) {
-        SampleParticles(sim, *tpos, ut);
-        for (std::uint32_t i : vc.outsideIndex) ut->add(i, s.ambientVelocity);
+    // 5. Tracers always sample the grid (outside it: direct). Their finiteness is checked here, in the pass.
+    sim.verifiedFinite = 0;
+    if (haveTracers && ut) {
+        if (SampleParticles(sim, *tpos, ut)) sim.verifiedFinite = kCheckTracerVel;
     } else if (ut) {
         ut->resize(0);
     }

@@ -157,7 +157,10 @@ TEST(Grid, VectorisedSamplingEqualsScalarInterpolationBitForBit) {
         Vec3Array out;
         out.assign(q.size(), -7.0f);
         std::vector<std::uint8_t> outside(q.size(), 9);
-        InterpolateRange(g, field, q, 0, q.size(), &out, outside.data());
+        PackedField packed;
+        PackField(field, &packed);
+        const SampleCount count = InterpolateRange(g, packed, q, 0, q.size(), &out, outside.data());
+        EXPECT_FALSE(count.nonFinite);
         std::size_t in = 0;
         for (std::size_t i = 0; i < q.size(); ++i) {
             const Vec3 x = q.get(i);
@@ -172,5 +175,13 @@ TEST(Grid, VectorisedSamplingEqualsScalarInterpolationBitForBit) {
         }
         EXPECT_GT(in, q.size() / 4);  // both kinds are exercised
         EXPECT_LT(in, q.size());
+        EXPECT_EQ(count.outside, q.size() - in);
+        // The in-pass finiteness check: a NaN node reaches the points whose stencil holds it.
+        std::size_t probe = 0;
+        while (outside[probe]) ++probe;
+        field.set(g.StencilAt(q.get(probe)).index[0], {std::nanf(""), 0.0f, 0.0f});
+        PackField(field, &packed);
+        EXPECT_TRUE(InterpolateRange(g, packed, q, 0, q.size(), &out, outside.data()).nonFinite);
+        EXPECT_TRUE(std::isnan(out.x[probe]));
     }
 }
