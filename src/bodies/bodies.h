@@ -28,6 +28,7 @@ struct BodyExchange {
     double heat = 0;                ///< Heat into the fluid (J).
     double capacity = 0;            ///< Sum of the touching vortons' heat capacities (J/K), heat stage only.
     std::uint32_t contacts = 0;
+    bool nonFinite = false;         ///< A tracer value written was not finite (tracer collisions only).
 };
 BodyExchange Combine(const BodyExchange& a, const BodyExchange& b);
 
@@ -46,9 +47,11 @@ Vec3 BodySpinStrength(const BodyDesc& body);
 /// The flow the body induces at x by its own motion (m/s): the displacement dipole of its velocity relative
 /// to the ambient flow plus the flow of its rotation (body_flow.cpp).
 Vec3 BodyFlowVelocity(const BodyDesc& body, Vec3 ambient, Vec3 x);
-/// Moves every vorton and tracer by the body's flow, u dt, and adds u to their velocities (operator
-/// splitting). No-op for a body at rest relative to the ambient flow without spin.
-void AdvectByBodyFlow(Simulation::Impl& sim, const BodyDesc& body, float dt);
+/// Moves every vorton and tracer by the flows of all bodies, body after body, u dt, and adds u to their
+/// velocities (operator splitting; a body at rest relative to the ambient flow without spin has none), in
+/// one pass over the particles. Also marks each tracer's contact candidates among the first
+/// kMaskedBodies bodies (BodyScratch::tracerMask) for PrepareTracerContacts.
+void AdvectByBodyFlows(Simulation::Impl& sim, float dt);
 /// Finds the vortons touching the body (distance to the surface < boundaryThickness * r) and the fluid
 /// velocity at their contact points (this step's field plus the flow the bodies induce by their motion). Must
 /// run before LinearizeVortonBoundary / ApplyVortonBoundary for this body.
@@ -59,8 +62,10 @@ void LinearizeVortonBoundary(const Simulation::Impl& sim, const BodyDesc& body, 
 /// the vortons gave the body, -rho0/2 Sum s' x (alpha' - alpha), and the angular impulse about its
 /// centre, -rho0/3 Sum s' x (s' x (alpha' - alpha)), s' = x' - c (x' the vorton's new position).
 BodyExchange ApplyVortonBoundary(Simulation::Impl& sim, const BodyDesc& body);
-/// Finds the tracers inside or on the body (in id order).
-void PrepareTracerContacts(Simulation::Impl& sim, const BodyDesc& body);
+/// Finds the tracers inside or on body number `index` (in id order): among its candidates from
+/// AdvectByBodyFlows and the tracers earlier bodies moved this step (index < kMaskedBodies), or by a sweep
+/// over all tracers. CollideTracers records the tracers it moves for the bodies after it.
+void PrepareTracerContacts(Simulation::Impl& sim, const BodyDesc& body, std::size_t index);
 /// Adds the linear response of the tracers' impulse on the body to its velocities.
 void LinearizeTracerCollisions(const Simulation::Impl& sim, const BodyDesc& body, float tracerMass,
                                BodyLinearization* lin);

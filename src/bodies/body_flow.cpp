@@ -68,8 +68,11 @@ struct FlowConstants {
     float sx0, sy0, sz0, ux0, uy0, uz0, spin, displace, cx, cy, cz, re3, half;
 };
 
-void FlowRange(const FlowConstants k, float dt, std::size_t count, float* __restrict px, float* __restrict py,
-               float* __restrict pz, float* __restrict vx, float* __restrict vy, float* __restrict vz) {
+// Returns 1 when a value written is not finite (checked as it is written: see NonFiniteBit).
+std::uint32_t FlowRange(const FlowConstants k, float dt, std::size_t count, float* __restrict px,
+                        float* __restrict py, float* __restrict pz, float* __restrict vx, float* __restrict vy,
+                        float* __restrict vz) {
+    std::uint32_t bad = 0;
     for (std::size_t i = 0; i < count; ++i) {
         const float sx = px[i] - k.cx, sy = py[i] - k.cy, sz = pz[i] - k.cz;
         const float d2 = sx * sx + sy * sy + sz * sz;
@@ -88,32 +91,70 @@ void FlowRange(const FlowConstants k, float dt, std::size_t count, float* __rest
         vx[i] += ux;
         vy[i] += uy;
         vz[i] += uz;
+        bad |= NonFiniteBit(px[i]) | NonFiniteBit(py[i]) | NonFiniteBit(pz[i]) | NonFiniteBit(vx[i]) |
+               NonFiniteBit(vy[i]) | NonFiniteBit(vz[i]);
     }
+    return bad;
 }
 
-void Apply(const FlowParams& p, Vec3Array& pos, Vec3Array* vel, float dt) {
+FlowConstants Constants(const FlowParams& p) {
+    return {p.strength.x, p.strength.y, p.strength.z, p.relative.x, p.relative.y, p.relative.z,
+            p.spin ? 1.0f : 0.0f, p.displace ? 1.0f : 0.0f, p.c.x, p.c.y, p.c.z, p.re3, 0.5f * p.re3};
+}
+
+// The flows of all bodies, body after body on every particle (the arithmetic of one body at a time), in one
+// pass: each chunk of particles stays in cache while the bodies are applied to it, so the particle arrays
+// cross memory once instead of once per body. With `mask`, also the contact candidates: bit b of mask[i] is
+// set when the moved particle lies in body b's bounding sphere plus clearance (the test
+// PrepareTracerContacts makes, on the same floats).
+// Returns true when every value written is finite.
+bool ApplyAll(const std::vector<FlowConstants>& flows, const std::vector<Vec3>& centre,
+              const std::vector<float>& reach2, Vec3Array& pos, Vec3Array* vel, float dt, std::uint8_t* mask) {
     const std::size_t n = pos.size();
     if (vel->size() != n) vel->resize(n);
-    const FlowConstants k{p.strength.x,
-                          p.strength.y,
-                          p.strength.z,
-                          p.relative.x,
-                          p.relative.y,
-                          p.relative.z,
-                          p.spin ? 1.0f : 0.0f,
-                          p.displace ? 1.0f : 0.0f,
-                          p.c.x,
-                          p.c.y,
-                          p.c.z,
-                          p.re3,
-                          0.5f * p.re3};
-    ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
-        FlowRange(k, dt, e - b, pos.x.data() + b, pos.y.data() + b, pos.z.data() + b, vel->x.data() + b,
-                  vel->y.data() + b, vel->z.data() + b);
-    });
+    if (flows.empty() && !mask) return true;
+    auto leaf = [&](std::size_t b, std::size_t e) {
+        float* px = pos.x.data() + b;
+        float* py = pos.y.data() + b;
+        float* pz = pos.z.data() + b;
+        std::uint32_t bad = 0;
+        for (const FlowConstants& k : flows)
+            bad |= FlowRange(k, dt, e - b, px, py, pz, vel->x.data() + b, vel->y.data() + b, vel->z.data() + b);
+        if (!mask) return bad;
+        for (std::size_t i = 0; i < e - b; ++i) {
+            unsigned m = 0;
+            for (std::size_t q = 0; q < centre.size(); ++q) {
+                const Vec3 rel = Vec3{px[i], py[i], pz[i]} - centre[q];
+                m |= unsigned(Dot(rel, rel) <= reach2[q]) << q;
+            }
+            mask[b + i] = std::uint8_t(m);
+        }
+        return bad;
+    };
+    return ReduceHalving<std::uint32_t>(0, n, 4096, leaf, [](std::uint32_t l, std::uint32_t r) { return l | r; }) == 0;
 }
 
 }  // namespace
+
+void AdvectByBodyFlows(Simulation::Impl& sim, float dt) {
+    BodyScratch& bs = sim.bodyScratch;
+    std::vector<FlowConstants> flows;
+    std::vector<Vec3> centre;
+    std::vector<float> reach2;
+    for (const BodyInfo& info : sim.bodies) {
+        const FlowParams p = Params(info.desc, sim.settings.ambientVelocity);
+        if (p.spin || p.displace) flows.push_back(Constants(p));
+        if (centre.size() < kMaskedBodies) {
+            const float reach = BoundingRadius(info.desc) + Clearance(info.desc);
+            centre.push_back(info.desc.position);
+            reach2.push_back(reach * reach);
+        }
+    }
+    ApplyAll(flows, centre, reach2, sim.pos, &sim.vel, dt, nullptr);
+    bs.tracerMask.resize(sim.tracerPos.size());
+    bs.tracersFinite = ApplyAll(flows, centre, reach2, sim.tracerPos, &sim.tracerVel, dt, bs.tracerMask.data());
+    bs.movedTracers.clear();
+}
 
 Vec3 BodySpinStrength(const BodyDesc& body) {
     // (V_b / 4 pi) 2 Omega spin.
@@ -122,13 +163,6 @@ Vec3 BodySpinStrength(const BodyDesc& body) {
 
 Vec3 BodyFlowVelocity(const BodyDesc& body, Vec3 ambient, Vec3 x) {
     return Flow(Params(body, ambient), x);
-}
-
-void AdvectByBodyFlow(Simulation::Impl& sim, const BodyDesc& body, float dt) {
-    const FlowParams p = Params(body, sim.settings.ambientVelocity);
-    if (!p.spin && !p.displace) return;
-    Apply(p, sim.pos, &sim.vel, dt);
-    Apply(p, sim.tracerPos, &sim.tracerVel, dt);
 }
 
 }  // namespace vorton::detail

@@ -10,6 +10,9 @@
 
 namespace vorton::detail {
 
+/// Bodies whose tracer contact candidates the body-flow pass marks (bits of a byte per tracer).
+constexpr std::size_t kMaskedBodies = 8;
+
 struct BodyScratch {
     std::vector<std::uint8_t> touching;   ///< Per vorton: inside the boundary band of the current body.
     std::vector<std::uint32_t> contacts;  ///< Touching vortons in id order.
@@ -18,8 +21,12 @@ struct BodyScratch {
     float sheetShare = 1.0f;              ///< Fraction of its cross-section each contact sheds (<= 1).
     std::vector<std::uint32_t> direct;    ///< Contacts whose velocity needs direct summation.
     Vec3Array directPoint, directVelocity;
-    std::vector<std::uint8_t> tracerTouching;   ///< Per tracer: inside or on the current body.
+    std::vector<std::uint8_t> tracerTouching;   ///< Per tracer: inside or on the current body (sweep).
     std::vector<std::uint32_t> tracerContacts;  ///< Touching tracers in id order.
+    std::vector<std::uint8_t> tracerMask;       ///< Per tracer: bit b = candidate of body b (b < 8).
+    std::vector<std::uint32_t> movedTracers;    ///< Tracers the collisions moved so far this step.
+    std::vector<std::uint32_t> candidates, chunkCounts;
+    bool tracersFinite = false;  ///< Every tracer position and velocity the stage wrote so far is finite.
 };
 
 /// Linear response of the fluid's impulse on a body to the body's velocities X = (v, Omega):

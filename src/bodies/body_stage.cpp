@@ -22,6 +22,7 @@
 
 #include "bodies/bodies.h"
 #include "bodies/body_geometry.h"
+#include "core/finite.h"
 #include "core/timer.h"
 
 namespace vorton::detail {
@@ -35,6 +36,7 @@ BodyExchange Combine(const BodyExchange& a, const BodyExchange& b) {
     r.heat = a.heat + b.heat;
     r.capacity = a.capacity + b.capacity;
     r.contacts = a.contacts + b.contacts;
+    r.nonFinite = a.nonFinite || b.nonFinite;
     return r;
 }
 
@@ -111,12 +113,15 @@ Status StepBodies(Simulation::Impl& sim, float dt) {
     PhaseTimer timer;
     const float tracerMass = sim.tracerPos.size() > 0 ? TracerMass(sim) : 0.0f;
     const bool heat = sim.settings.heat && sim.temperature.size() == sim.pos.size();
-    for (BodyInfo& info : sim.bodies) {
+    // Every body moves, then the flows of all bodies move the particles (one pass), then each body in turn
+    // exchanges momentum and heat with the fluid at its contacts.
+    for (BodyInfo& info : sim.bodies) AdvanceBody(sim, &info.desc, dt);
+    AdvectByBodyFlows(sim, dt);
+    for (std::size_t index = 0; index < sim.bodies.size(); ++index) {
+        BodyInfo& info = sim.bodies[index];
         BodyDesc& b = info.desc;
-        AdvanceBody(sim, &b, dt);
-        AdvectByBodyFlow(sim, b, dt);
         PrepareVortonContacts(sim, b);
-        PrepareTracerContacts(sim, b);
+        PrepareTracerContacts(sim, b, index);
         // The velocities the surface moves with during the exchange: the body's own for kinematic and fixed
         // bodies, the implicit end-of-step velocities for dynamic ones.
         BodyDesc moving = b;
@@ -152,6 +157,9 @@ Status StepBodies(Simulation::Impl& sim, float dt) {
         }
     }
     sim.times.ms[kPhaseBodies] += timer.Lap();
+    // The tracer arrays were finite after advection; the flow pass and the collisions checked what they
+    // wrote, so the stage's finiteness check need not scan them again.
+    if (sim.bodyScratch.tracersFinite) sim.verifiedFinite = kCheckTracerPos | kCheckTracerVel;
     for (const BodyInfo& info : sim.bodies)
         if (!FiniteBody(info.desc))
             return {StatusCode::NonFinite, "non-finite body #" + std::to_string(info.handle.id) +

@@ -45,7 +45,7 @@ float TracerMass(Simulation::Impl& sim) {
     return s.ambientDensity * sim.tracerVolumeAuto;
 }
 
-void PrepareTracerContacts(Simulation::Impl& sim, const BodyDesc& body) {
+void PrepareTracerContacts(Simulation::Impl& sim, const BodyDesc& body, std::size_t index) {
     const std::size_t n = sim.tracerPos.size();
     BodyScratch& bs = sim.bodyScratch;
     bs.tracerContacts.clear();
@@ -56,16 +56,37 @@ void PrepareTracerContacts(Simulation::Impl& sim, const BodyDesc& body) {
     const float clear = Clearance(body);
     const float reach = BoundingRadius(body) + clear;
     const Vec3 c = body.position;
-    bs.tracerTouching.assign(n, 0);
-    ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
-        for (std::size_t i = b; i < e; ++i) {
-            const Vec3 rel = sim.tracerPos.get(i) - c;
-            if (Dot(rel, rel) > reach * reach) continue;  // outside the bounding sphere
-            bs.tracerTouching[i] = QuerySurface(body, sim.tracerPos.get(i)).distance < clear;
-        }
+    auto touching = [&](std::size_t i) {
+        const Vec3 rel = sim.tracerPos.get(i) - c;
+        if (Dot(rel, rel) > reach * reach) return false;  // outside the bounding sphere
+        return QuerySurface(body, sim.tracerPos.get(i)).distance < clear;
+    };
+    if (index >= kMaskedBodies || bs.tracerMask.size() != n) {
+        bs.tracerTouching.resize(n);
+        ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
+            for (std::size_t i = b; i < e; ++i) bs.tracerTouching[i] = touching(i);
+        });
+        CompactIndices(n, 4096, [&](std::size_t i) { return bs.tracerTouching[i] != 0; }, &bs.tracerContacts,
+                       &bs.chunkCounts);
+        return;
+    }
+    // Candidates: the tracers the flow pass found in the bounding sphere (positions have not changed since,
+    // except those earlier bodies' collisions moved), in id order; the same test as the sweep decides.
+    const std::uint8_t bit = std::uint8_t(1u << index);
+    CompactIndices(n, 4096, [&](std::size_t i) { return (bs.tracerMask[i] & bit) != 0; }, &bs.candidates,
+                   &bs.chunkCounts);
+    if (!bs.movedTracers.empty()) {
+        bs.candidates.insert(bs.candidates.end(), bs.movedTracers.begin(), bs.movedTracers.end());
+        std::sort(bs.candidates.begin(), bs.candidates.end());
+        bs.candidates.erase(std::unique(bs.candidates.begin(), bs.candidates.end()), bs.candidates.end());
+    }
+    const std::size_t m = bs.candidates.size();
+    bs.tracerTouching.resize(m);
+    ParallelChunks(m, 512, [&](std::size_t b, std::size_t e) {
+        for (std::size_t q = b; q < e; ++q) bs.tracerTouching[q] = touching(bs.candidates[q]);
     });
-    for (std::size_t i = 0; i < n; ++i)
-        if (bs.tracerTouching[i]) bs.tracerContacts.push_back(std::uint32_t(i));
+    for (std::size_t q = 0; q < m; ++q)
+        if (bs.tracerTouching[q]) bs.tracerContacts.push_back(bs.candidates[q]);
 }
 
 void LinearizeTracerCollisions(const Simulation::Impl& sim, const BodyDesc& body, float tracerMass,
@@ -139,6 +160,7 @@ BodyExchange CollideTracers(Simulation::Impl& sim, const BodyDesc& body, float t
             const Vec3 u = sim.tracerVel.get(i);
             sim.tracerPos.set(i, xn);
             sim.tracerVel.set(i, vs);
+            ex.nonFinite |= !IsFinite(xn) || !IsFinite(vs);
             const double dp[3] = {mass * (double(vs.x) - u.x), mass * (double(vs.y) - u.y),
                                   mass * (double(vs.z) - u.z)};
             const double s[3] = {double(xn.x) - c.x, double(xn.y) - c.y, double(xn.z) - c.z};
@@ -152,7 +174,12 @@ BodyExchange CollideTracers(Simulation::Impl& sim, const BodyDesc& body, float t
         }
         return ex;
     };
-    return ReduceHalving<BodyExchange>(0, m, 4096, leaf, Combine);
+    const BodyExchange ex = ReduceHalving<BodyExchange>(0, m, 4096, leaf, Combine);
+    if (ex.nonFinite) sim.bodyScratch.tracersFinite = false;
+    // The bodies after this one must test the tracers it moved (their flow-pass candidacy is stale).
+    sim.bodyScratch.movedTracers.insert(sim.bodyScratch.movedTracers.end(), bs.tracerContacts.begin(),
+                                        bs.tracerContacts.end());
+    return ex;
 }
 
 }  // namespace vorton::detail

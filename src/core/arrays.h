@@ -3,12 +3,22 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "vorton/math.h"
 #include "vorton/span.h"
 
 namespace vorton::detail {
+
+/// 1 when x is inf or NaN (all exponent bits set), else 0: branch-free, so a loop that writes particle
+/// values can check them as it goes (it vectorises, and needs no second pass over the arrays).
+inline std::uint32_t NonFiniteBit(float x) {
+    std::uint32_t bits;
+    std::memcpy(&bits, &x, sizeof bits);
+    return std::uint32_t((bits & 0x7f800000u) == 0x7f800000u);
+}
 
 struct Vec3Array {
     std::vector<float> x, y, z;

@@ -275,11 +275,7 @@ std::size_t FirstNonFinite(const std::vector<float>& a) {
     const float* data = a.data();
     auto leaf = [data](std::size_t b, std::size_t e) {
         std::uint32_t bad = 0;
-        for (std::size_t i = b; i < e; ++i) {
-            std::uint32_t bits;
-            std::memcpy(&bits, data + i, 4);
-            bad |= std::uint32_t((bits & 0x7f800000u) == 0x7f800000u);
-        }
+        for (std::size_t i = b; i < e; ++i) bad |= NonFiniteBit(data[i]);
         if (!bad) return kNone;
         for (std::size_t i = b; i < e; ++i)
             if (!std::isfinite(data[i])) return i;

@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
+#include <vector>
 
 #include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/parallel_for.h>
@@ -35,6 +37,29 @@ void ParallelChunks(std::size_t n, std::size_t chunk, const Body& body) {
             for (std::size_t c = r.begin(); c != r.end(); ++c) body(c * chunk, std::min(n, (c + 1) * chunk));
         },
         tbb::simple_partitioner());
+}
+
+/// The indices i in [0, n) with pred(i), ascending, into *out: counted per fixed chunk in parallel, then
+/// written in parallel at each chunk's offset (no serial scan; the result does not depend on threads).
+/// `counts` is caller scratch (reused across calls).
+template <class Pred>
+void CompactIndices(std::size_t n, std::size_t chunk, const Pred& pred, std::vector<std::uint32_t>* out,
+                    std::vector<std::uint32_t>* counts) {
+    const std::size_t chunks = (n + chunk - 1) / chunk;
+    counts->assign(chunks + 1, 0);
+    ParallelChunks(n, chunk, [&](std::size_t b, std::size_t e) {
+        std::uint32_t c = 0;
+        for (std::size_t i = b; i < e; ++i) c += pred(i) ? 1u : 0u;
+        (*counts)[b / chunk + 1] = c;
+    });
+    for (std::size_t c = 0; c < chunks; ++c) (*counts)[c + 1] += (*counts)[c];
+    out->resize((*counts)[chunks]);
+    ParallelChunks(n, chunk, [&](std::size_t b, std::size_t e) {
+        std::uint32_t at = (*counts)[b / chunk];
+        if (at == (*counts)[b / chunk + 1]) return;
+        for (std::size_t i = b; i < e; ++i)
+            if (pred(i)) (*out)[at++] = std::uint32_t(i);
+    });
 }
 
 /// Deterministic reduction over [begin, end): leaf(b, e) -> T on ranges of at most `grain` items,

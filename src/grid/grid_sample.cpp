@@ -59,16 +59,16 @@ inline __attribute__((always_inline)) void StencilAxis16(const float* __restrict
     }
 }
 
-// 16 points (p*[0..15]) -> out*[l] for the inside ones, outside[l] = 1 for the others (l < count). Each lane
-// sums its 8 corners in Stencil order (c = di + 2 dj + 4 dk) from 0, exactly as Interpolate does. Returns
-// the number of outside points and, in bit 8, whether a value written was not finite (the finiteness check
-// of the sampled velocity, done here while the values are in registers instead of in a pass of its own).
-__attribute__((target_clones("avx512f", "avx2", "default"))) unsigned SampleBlock16(
-    const GridConstants& k, const float* __restrict field, const float* __restrict px, const float* __restrict py,
-    const float* __restrict pz, int count, float* __restrict ox, float* __restrict oy, float* __restrict oz,
-    std::uint8_t* __restrict outside) {
+// Channels 0..C-1 of a packed field (4 floats per node) at 16 points (p*[0..15]), into r. Each lane sums its
+// 8 corners in Stencil order (c = di + 2 dj + 4 dk) from 0, exactly as Interpolate does: corner weights
+// across the lanes (vectorised), then per lane one 16-byte load per corner, the channels side by side.
+// Returns the inside flags in `in`.
+inline __attribute__((always_inline)) void SampleCore16(const GridConstants& k, const float* __restrict field,
+                                                        const float* __restrict px, const float* __restrict py,
+                                                        const float* __restrict pz, float (*__restrict r)[kLanes],
+                                                        int* __restrict in) {
     alignas(64) float f[3][kLanes];
-    alignas(64) int base[kLanes], in[kLanes];
+    alignas(64) int base[kLanes];
     for (int l = 0; l < kLanes; ++l) {
         base[l] = 0;
         in[l] = 1;
@@ -80,8 +80,6 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) unsigned SampleBloc
         else
             StencilAxis16(p[a], k.min[a], k.max[a], k.cell[a], k.top[a], k.stride[a], f[a], base, in);
     }
-    // Corner weights across the lanes (vectorised), then per lane one 16-byte load per corner of the
-    // packed x, y, z, 0 node: the three components are summed side by side in Interpolate's order.
     alignas(64) float w[8][kLanes];
     for (int c = 0; c < 8; ++c)
         for (int l = 0; l < kLanes; ++l) {
@@ -92,7 +90,6 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) unsigned SampleBloc
         }
     int off[8];
     for (int c = 0; c < 8; ++c) off[c] = 4 * k.offset[c];
-    alignas(64) float rx[kLanes], ry[kLanes], rz[kLanes];
     for (int l = 0; l < kLanes; ++l) {
         const float* node = field + 4 * std::size_t(unsigned(base[l]));
         V4 acc = {0.0f, 0.0f, 0.0f, 0.0f};
@@ -102,23 +99,67 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) unsigned SampleBloc
             std::memcpy(&v, node + off[c], sizeof v);
             acc += w[c][l] * v;
         }
-        rx[l] = acc[0];
-        ry[l] = acc[1];
-        rz[l] = acc[2];
+        for (int ch = 0; ch < 4; ++ch) r[ch][l] = acc[ch];
     }
+}
+
+// Velocity: 16 points -> out*[l] for the inside ones, outside[l] = 1 for the others (l < count). Returns the
+// number of outside points and, in bit 8, whether a value written was not finite (the finiteness check of
+// the sampled velocity, done here while the values are in registers instead of in a pass of its own).
+__attribute__((target_clones("avx512f", "avx2", "default"))) unsigned SampleBlock16(
+    const GridConstants& k, const float* __restrict field, const float* __restrict px, const float* __restrict py,
+    const float* __restrict pz, int count, float* __restrict ox, float* __restrict oy, float* __restrict oz,
+    std::uint8_t* __restrict outside) {
+    alignas(64) float r[4][kLanes];
+    alignas(64) int in[kLanes];
+    SampleCore16(k, field, px, py, pz, r, in);
     unsigned outs = 0, bad = 0;
     for (int l = 0; l < count; ++l) {
         outside[l] = std::uint8_t(!in[l]);
         outs += unsigned(!in[l]);
         if (in[l]) {
-            ox[l] = rx[l];
-            oy[l] = ry[l];
-            oz[l] = rz[l];
-            bad |= unsigned(!IsFinite(Vec3{rx[l], ry[l], rz[l]}));
+            ox[l] = r[0][l];
+            oy[l] = r[1][l];
+            oz[l] = r[2][l];
+            bad |= unsigned(!IsFinite(Vec3{r[0][l], r[1][l], r[2][l]}));
         }
     }
     return outs | bad << 8;
 }
+
+// Scalars: channels 0..C-1 of 16 points into out[c][0..count) (null: skipped), 0 outside the grid, with
+// offset0 added to channel 0. Returns 1 when a value written is not finite.
+template <int C>
+__attribute__((target_clones("avx512f", "avx2", "default"))) std::uint32_t ScalarBlock16(
+    const GridConstants& k, const float* __restrict field, const float* __restrict px, const float* __restrict py,
+    const float* __restrict pz, int count, float* const* out, float offset0) {
+    alignas(64) float r[4][kLanes];
+    alignas(64) int in[kLanes];
+    SampleCore16(k, field, px, py, pz, r, in);
+    std::uint32_t bad = 0;
+    for (int c = 0; c < C; ++c) {
+        float* __restrict o = out[c];
+        if (!o) continue;
+        for (int l = 0; l < count; ++l) {
+            const float v = in[l] ? r[c][l] : 0.0f;
+            o[l] = c == 0 ? offset0 + v : v;
+            bad |= NonFiniteBit(o[l]);
+        }
+    }
+    return bad;
+}
+
+// Pads a partial block of points with copies of the grid's first node (inside; results never stored).
+struct TailBlock {
+    alignas(64) float x[kLanes], y[kLanes], z[kLanes];
+    TailBlock(const UniformGrid& g, const Vec3Array& p, std::size_t i, int count) {
+        for (int l = 0; l < kLanes; ++l) {
+            x[l] = l < count ? p.x[i + std::size_t(l)] : g.min.x;
+            y[l] = l < count ? p.y[i + std::size_t(l)] : g.min.y;
+            z[l] = l < count ? p.z[i + std::size_t(l)] : g.min.z;
+        }
+    }
+};
 
 }  // namespace
 
@@ -168,21 +209,43 @@ SampleCount InterpolateRange(const UniformGrid& g, const PackedField& field, con
     for (; i + kLanes <= end; i += kLanes)
         add(SampleBlock16(k, f4, &p.x[i], &p.y[i], &p.z[i], kLanes, &out->x[i], &out->y[i], &out->z[i], &outside[i]));
     if (i == end) return n;
-    // Tail: padded copies (padding at the grid's first node, which is inside and never stored).
-    float px[kLanes], py[kLanes], pz[kLanes], ox[kLanes], oy[kLanes], oz[kLanes];
-    std::uint8_t flags[kLanes];
     const int count = int(end - i);
-    for (int l = 0; l < kLanes; ++l) {
-        px[l] = l < count ? p.x[i + l] : g.min.x;
-        py[l] = l < count ? p.y[i + l] : g.min.y;
-        pz[l] = l < count ? p.z[i + l] : g.min.z;
-    }
-    add(SampleBlock16(k, f4, px, py, pz, count, ox, oy, oz, flags));
+    const TailBlock t(g, p, i, count);
+    float ox[kLanes], oy[kLanes], oz[kLanes];
+    std::uint8_t flags[kLanes];
+    add(SampleBlock16(k, f4, t.x, t.y, t.z, count, ox, oy, oz, flags));
     for (int l = 0; l < count; ++l) {
-        outside[i + l] = flags[l];
-        if (!flags[l]) out->set(i + l, {ox[l], oy[l], oz[l]});
+        outside[i + std::size_t(l)] = flags[l];
+        if (!flags[l]) out->set(i + std::size_t(l), {ox[l], oy[l], oz[l]});
     }
     return n;
+}
+
+bool InterpolateChannels(const UniformGrid& g, const PackedField& field, int channels, const Vec3Array& p,
+                         std::size_t begin, std::size_t end, float* const out[4], float offset0) {
+    const GridConstants k = Constants(g);
+    const float* f4 = field.xyz0.data();
+    std::uint32_t bad = 0;
+    auto block = [&](const float* px, const float* py, const float* pz, int count, float* const* o) {
+        bad |= channels == 1 ? ScalarBlock16<1>(k, f4, px, py, pz, count, o, offset0)
+                             : ScalarBlock16<4>(k, f4, px, py, pz, count, o, offset0);
+    };
+    auto at = [&](std::size_t i, float** o) {
+        for (int c = 0; c < 4; ++c) o[c] = c < channels && out[c] ? out[c] + i : nullptr;
+    };
+    float* o[4];
+    std::size_t i = begin;
+    for (; i + kLanes <= end; i += kLanes) {
+        at(i, o);
+        block(&p.x[i], &p.y[i], &p.z[i], kLanes, o);
+    }
+    if (i < end) {
+        const int count = int(end - i);
+        const TailBlock t(g, p, i, count);
+        at(i, o);
+        block(t.x, t.y, t.z, count, o);
+    }
+    return bad == 0;
 }
 
 }  // namespace vorton::detail

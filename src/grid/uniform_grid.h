@@ -119,6 +119,11 @@ void PackField(const Vec3Array& field, PackedField* out);
 /// with the same per-lane arithmetic as Interpolate: the same bits on every ISA (grid_sample.cpp).
 SampleCount InterpolateRange(const UniformGrid& g, const PackedField& field, const Vec3Array& p, std::size_t begin,
                       std::size_t end, Vec3Array* out, std::uint8_t* outside);
+/// Channels 0..channels-1 (1 or 4) of a packed field at the points [begin, end) into out[c][i] (a null
+/// out[c] is skipped), 0 outside the grid, offset0 added to channel 0 (the tracer scalars: ambient
+/// temperature + excess). Vectorised like InterpolateRange. Returns true when every value written is finite.
+bool InterpolateChannels(const UniformGrid& g, const PackedField& field, int channels, const Vec3Array& p,
+                         std::size_t begin, std::size_t end, float* const out[4], float offset0);
 float InterpolateScalar(const UniformGrid& g, const std::vector<float>& field, Vec3 p);
 
 /// Jacobian J[a][b] = d u_a / d x_b at every node: central differences, one-sided at the faces,

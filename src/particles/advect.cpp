@@ -4,7 +4,6 @@
 #include "particles/advect.h"
 
 #include <cstdint>
-#include <cstring>
 
 #include "core/finite.h"
 #include "core/parallel.h"
@@ -16,8 +15,8 @@ namespace vorton::detail {
 bool Axpy(const Vec3Array& x, const Vec3Array& u, float s, Vec3Array* out) {
     const std::size_t n = x.size();
     out->resize(n);
-    // The finiteness of what is written is checked in the same pass (branch-free exponent test, as in
-    // FirstNonFinite): the values are in registers, a separate scan would read the arrays again.
+    // The finiteness of what is written is checked in the same pass (NonFiniteBit): the values are in
+    // registers, a separate scan would read the arrays again.
     auto leaf = [&](std::size_t b, std::size_t e) {
         std::uint32_t bad = 0;
         for (std::size_t i = b; i < e; ++i) {
@@ -25,12 +24,7 @@ bool Axpy(const Vec3Array& x, const Vec3Array& u, float s, Vec3Array* out) {
             out->x[i] = px;
             out->y[i] = py;
             out->z[i] = pz;
-            std::uint32_t bx, by, bz;
-            std::memcpy(&bx, &px, 4);
-            std::memcpy(&by, &py, 4);
-            std::memcpy(&bz, &pz, 4);
-            bad |= std::uint32_t((bx & 0x7f800000u) == 0x7f800000u) | std::uint32_t((by & 0x7f800000u) == 0x7f800000u) |
-                   std::uint32_t((bz & 0x7f800000u) == 0x7f800000u);
+            bad |= NonFiniteBit(px) | NonFiniteBit(py) | NonFiniteBit(pz);
         }
         return bad;
     };

@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/finite.h"
 #include "core/parallel.h"
 #include "core/simulation_impl.h"
 
@@ -68,17 +69,6 @@ void SplatChannels(TracerScalarGrid& g, const Vec3Array& pos, int channels) {
             }
         });
     }
-}
-
-// Trilinear gather of K interleaved channels (K fixed, so the sums stay in registers).
-template <int K>
-void Gather(const float* node, const std::size_t (&idx)[8], const float (&w)[8], float* out) {
-    float r[K] = {};
-    for (int q = 0; q < 8; ++q) {
-        const float* at = node + idx[q] * K;
-        for (int c = 0; c < K; ++c) r[c] += w[q] * at[c];
-    }
-    for (int c = 0; c < K; ++c) out[c] = r[c];
 }
 
 }  // namespace
@@ -141,63 +131,33 @@ void SampleTracerScalars(Simulation::Impl& s) {
             }
         });
         SplatChannels(g, s.pos, channels);
-        // s_n = S_n / max(W_n, V_cell / 2), interleaved per node (the 8 corners of a tracer's cell then
-        // read contiguous values).
+        // s_n = S_n / max(W_n, V_cell / 2), packed 4 per node (temperature excess, fuel, flame, smoke; 0 for a
+        // channel the scene lacks) for the vectorised sampler.
         const float fullVolume = 0.5f * g.grid.cell[0] * g.grid.cell[1] * g.grid.cell[2];
-        g.interleaved.resize(g.grid.NodeCount() * std::size_t(channels - 1));
+        g.packed.xyz0.resize(g.grid.NodeCount() * 4);
+        float* packed = g.packed.xyz0.data();
         ParallelChunks(g.grid.NodeCount(), 4096, [&](std::size_t b, std::size_t e) {
             for (std::size_t n = b; n < e; ++n) {
                 const float inv = 1.0f / std::max(g.node[kVolume][n], fullVolume);
-                for (int c = 1; c < channels; ++c)
-                    g.interleaved[n * std::size_t(channels - 1) + std::size_t(c - 1)] = g.node[c][n] * inv;
+                for (int c = 1; c < TracerScalarGrid::kMaxChannels; ++c)
+                    packed[4 * n + std::size_t(c - 1)] = c < channels ? g.node[c][n] * inv : 0.0f;
             }
         });
     }
 
-    // Interpolation at the tracers (ambient outside the grid). The grid has no collapsed axis (see above),
-    // so the trilinear weights are computed inline (UniformGrid::StencilAt's scheme, with the reciprocal
-    // cell size).
-    const UniformGrid& gr = g.grid;
-    const int nx = gr.nodes[0], ny = gr.nodes[1], nz = gr.nodes[2];
-    const Vec3 lo = gr.min, hi = haveGrid ? gr.Max() : gr.min;
-    const float inv[3] = {haveGrid ? 1.0f / gr.cell[0] : 0.0f, haveGrid ? 1.0f / gr.cell[1] : 0.0f,
-                          haveGrid ? 1.0f / gr.cell[2] : 0.0f};
-    const std::size_t stride = std::size_t(channels - 1);
-    ParallelChunks(nt, kParticleChunk, [&](std::size_t b, std::size_t e) {
-        for (std::size_t i = b; i < e; ++i) {
-            const float px = s.tracerPos.x[i], py = s.tracerPos.y[i], pz = s.tracerPos.z[i];
-            float v[TracerScalarGrid::kMaxChannels] = {0, 0, 0, 0, 0};
-            if (haveGrid && px >= lo.x && px <= hi.x && py >= lo.y && py <= hi.y && pz >= lo.z &&
-                pz <= hi.z) {
-                const float t[3] = {(px - lo.x) * inv[0], (py - lo.y) * inv[1], (pz - lo.z) * inv[2]};
-                const int n3[3] = {nx, ny, nz};
-                int i0[3];
-                float f[3];
-                for (int a = 0; a < 3; ++a) {
-                    i0[a] = StencilNode(t[a], float(n3[a] - 2));
-                    f[a] = StencilFraction(t[a], i0[a]);
-                }
-                const std::size_t base = gr.Index(i0[0], i0[1], i0[2]);
-                const std::size_t sy = std::size_t(nx), sz = std::size_t(nx) * std::size_t(ny);
-                const std::size_t idx[8] = {base,      base + 1,      base + sy,      base + sy + 1,
-                                            base + sz, base + sz + 1, base + sz + sy, base + sz + sy + 1};
-                const float wx[2] = {1.0f - f[0], f[0]}, wy[2] = {1.0f - f[1], f[1]},
-                            wz[2] = {1.0f - f[2], f[2]};
-                float w[8];
-                for (int q = 0; q < 8; ++q) w[q] = wx[q & 1] * wy[(q >> 1) & 1] * wz[q >> 2];
-                if (stride == 4)
-                    Gather<4>(g.interleaved.data(), idx, w, v + 1);
-                else
-                    Gather<1>(g.interleaved.data(), idx, w, v + 1);
-            }
-            if (heat) s.tracerTemperature[i] = t0 + v[kTemperature];
-            if (comb) {
-                s.tracerFuel[i] = v[kFuel];
-                s.tracerFlame[i] = v[kFlame];
-                s.tracerSmoke[i] = v[kSmoke];
-            }
-        }
-    });
+    // Interpolation at the tracers (ambient outside the grid, and everywhere without vortons).
+    float* out[4] = {heat ? s.tracerTemperature.data() : nullptr, comb ? s.tracerFuel.data() : nullptr,
+                     comb ? s.tracerFlame.data() : nullptr, comb ? s.tracerSmoke.data() : nullptr};
+    if (!haveGrid) {
+        for (int c = 0; c < 4; ++c)
+            if (out[c]) std::fill(out[c], out[c] + nt, c == 0 ? t0 : 0.0f);
+        return;
+    }
+    // The finiteness of the values is checked as they are written (the emit stage then skips the scan).
+    const bool finite = ReduceHalving<bool>(
+        0, nt, 8192, [&](std::size_t b, std::size_t e) { return InterpolateChannels(g.grid, g.packed, comb ? 4 : 1, s.tracerPos, b, e, out, t0); },
+        [](bool l, bool r) { return l && r; });
+    if (finite) s.verifiedFinite |= kCheckScalars;
 }
 
 }  // namespace vorton::detail

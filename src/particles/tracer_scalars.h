@@ -19,7 +19,7 @@ struct TracerScalarGrid {
     UniformGrid grid;
     std::vector<float> node[kMaxChannels];
     std::vector<float> values[kMaxChannels];  ///< Per-vorton splat values (V * scalar).
-    std::vector<float> interleaved;           ///< Normalised node values, channels 1.. interleaved per node.
+    PackedField packed;                       ///< Normalised node values of channels 1..4, packed per node.
     std::vector<std::uint32_t> slabStart, order;
     std::vector<int> slabOf;
 };

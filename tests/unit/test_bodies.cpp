@@ -514,3 +514,40 @@ TEST(Bodies, StatsLineReportsBodies) {
                             "\"angular_velocity\":[", "\"impulse\":[", "\"angular_impulse\":["})
         EXPECT_NE(last.find(key), std::string::npos) << key << " in " << last;
 }
+
+// The body stage finds each body's touching tracers among candidates marked by the flow pass plus the
+// tracers earlier bodies moved; that must be exactly the full sweep's answer. Two overlapping bodies (a
+// tracer the first projects out can land inside the second) and a moving one (so there is a flow).
+TEST(Bodies, TracerContactCandidatesEqualTheFullSweep) {
+    Settings set = QuietSettings();
+    const auto vortons = Slab({-1, -1, -1}, {1, 1, 1}, 400, 3.0f);
+    const auto tracers = Tracers({-0.7f, -0.7f, -0.7f}, {0.7f, 0.7f, 0.7f}, 30000);
+    auto sim = test::MakeSim(set, vortons, tracers);
+    BodyDesc a, b;
+    a.radius = 0.35f;
+    a.position = {-0.15f, 0.0f, 0.0f};
+    a.velocity = {0.5f, 0.0f, 0.0f};
+    a.mode = BodyMode::Kinematic;
+    // The box overlaps the sphere's +x cap, but its bounding sphere misses the sphere's centre: tracers
+    // near that centre are no candidates of the box, yet the sphere projects some of them into it.
+    b.shape = BodyShape::Box;
+    b.halfExtents = {0.3f, 0.1f, 0.1f};
+    b.position = {0.45f, 0.0f, 0.0f};
+    b.mode = BodyMode::Fixed;
+    ASSERT_TRUE(sim->AddBody(a).ok());
+    ASSERT_TRUE(sim->AddBody(b).ok());
+    Simulation::Impl& s = sim->GetImpl();  // the stage's sub-steps by hand, before any step cleared the bodies
+    detail::AdvectByBodyFlows(s, 1.0f / 30);
+    const float mass = detail::TracerMass(s);
+    std::size_t total = 0;
+    for (std::size_t k = 0; k < s.bodies.size(); ++k) {
+        const BodyDesc& body = s.bodies[k].desc;
+        detail::PrepareTracerContacts(s, body, detail::kMaskedBodies);  // index beyond the mask: full sweep
+        const std::vector<std::uint32_t> sweep = s.bodyScratch.tracerContacts;
+        detail::PrepareTracerContacts(s, body, k);
+        EXPECT_EQ(s.bodyScratch.tracerContacts, sweep) << "body " << k;
+        total += sweep.size();
+        detail::CollideTracers(s, body, mass);
+    }
+    EXPECT_GT(total, 500u);  // both bodies have contacts
+}
