@@ -110,6 +110,7 @@ bool FiniteBody(const BodyDesc& d) {
 
 Status StepBodies(Simulation::Impl& sim, float dt) {
     if (sim.bodies.empty()) return {};
+    sim.tracerBox.valid = false;  // the body flows and collisions move tracers
     PhaseTimer timer;
     const float tracerMass = sim.tracerPos.size() > 0 ? TracerMass(sim) : 0.0f;
     const bool heat = sim.settings.heat && sim.temperature.size() == sim.pos.size();

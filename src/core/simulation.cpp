@@ -163,6 +163,7 @@ Status Simulation::AddTracers(const Vec3* p, std::size_t count) {
                                                  " exceed settings.maxTracers = " + std::to_string(s.settings.maxTracers)};
     if (count > kMaxParticles - s.tracerPos.size())
         return {StatusCode::CapacityReached, "tracers: count " + std::to_string(count) + " exceeds the limit of 2^30 tracers"};
+    s.tracerBox.valid = false;
     for (std::size_t i = 0; i < count; ++i) s.tracerPos.push_back(p[i]);
     s.tracerVel.resize(s.tracerPos.size());
     detail::AppendAges(s, 0, count);

@@ -110,6 +110,13 @@ struct Simulation::Impl {
     VelocityContext velocity;
     detail::Vec3Array midPos, midTracerPos, vel0, tracerVel0;  ///< Midpoint integrator scratch.
     PhaseTimes times;
+    /// Box of all tracer positions as the tracer advection wrote them (lo xyz, hi xyz), valid until anything
+    /// else moves, adds or removes a tracer (bodies, emitters, AddTracers, RestoreSnapshot clear it); the next
+    /// grid fit uses it instead of reading the tracers again, and clears it.
+    struct TracerBox {
+        bool valid = false;
+        float box[6] = {};
+    } tracerBox;
     /// Check groups (core/finite.h) the last stage verified in its own pass over what it wrote (tracer
     /// sampling, tracer advection); the finiteness check after the stage skips them, then clears this.
     unsigned verifiedFinite = 0;

@@ -400,6 +400,7 @@ Status Simulation::RestoreSnapshot(const std::uint8_t* data, std::size_t size) {
     s.tracerVolumeAuto = t.tracerVolumeAuto;
     s.velocity.coreLength = t.velocity.coreLength;
     s.times = PhaseTimes{};
+    s.tracerBox.valid = false;  // not saved: the first fit reads the restored tracers (the same box)
     s.failed = {};
     return {};
 }

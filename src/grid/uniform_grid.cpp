@@ -128,28 +128,44 @@ void UniformGrid::NodePositions(Vec3Array* out) const {
             for (int i = 0; i < nodes[0]; ++i) out->set(Index(i, j, k), NodePosition(i, j, k));
 }
 
-UniformGrid FitGrid(const Vec3Array& points, const Vec3Array* extra, std::size_t targetCells, float margin) {
+UniformGrid FitGrid(const Vec3Array& points, const Vec3Array* extra, std::size_t targetCells, float margin,
+                    const float* extraBox) {
     UniformGrid g;
     const std::size_t n = points.size() + (extra ? extra->size() : 0);
     if (n == 0) return g;
     float lo[3], hi[3], allowLo[3], allowHi[3];
     const std::size_t stride = (n + kQuantileSample - 1) / kQuantileSample;
-    std::vector<float> scratch;
-    scratch.reserve((n + stride - 1) / stride);
-    for (int a = 0; a < 3; ++a) {
+    // The three axes are independent: selected in parallel (the selection is serial, branchy work).
+    auto axisRange = [&](int a) {
         const std::vector<float>* axis[2] = {a == 0 ? &points.x : a == 1 ? &points.y : &points.z,
                                              extra ? (a == 0 ? &extra->x : a == 1 ? &extra->y : &extra->z) : nullptr};
-        scratch.clear();
+        std::vector<float> scratch;
+        scratch.reserve((n + stride - 1) / stride);
         // Every stride-th point of the concatenation points ++ extra.
         for (std::size_t i = 0; i < n; i += stride)
             scratch.push_back(i < points.size() ? (*axis[0])[i] : (*axis[1])[i - points.size()]);
         AllowedRange(scratch, &allowLo[a], &allowHi[a]);
-    }
+    };
+    if (n >= 4 * kQuantileSample)
+        tbb::parallel_invoke([&] { axisRange(0); }, [&] { axisRange(1); }, [&] { axisRange(2); });
+    else
+        for (int a = 0; a < 3; ++a) axisRange(a);
     // The box of the bulk: the points inside the allowed range on every axis. (Per-axis bounds would keep
     // an outlier's in-range coordinates: a vorton at (1e6, 0, 0) pinned the z range of a ring rising
     // along z at z = 0, so the cells grew with the ring's travel and the mollification with them.)
     Box box = BulkBox(points, allowLo, allowHi);
-    if (extra) box.Add(BulkBox(*extra, allowLo, allowHi));
+    // The extra points' box is known: when it lies in the allowed range every extra point does, and it is
+    // their bulk box (without reading them).
+    bool known = extra && extraBox && extra->size() > 0;
+    for (int a = 0; a < 3 && known; ++a) known = extraBox[a] >= allowLo[a] && extraBox[3 + a] <= allowHi[a];
+    if (known) {
+        Box e;
+        e.Add(extraBox);
+        e.Add(extraBox + 3);
+        box.Add(e);
+    } else if (extra) {
+        box.Add(BulkBox(*extra, allowLo, allowHi));
+    }
     if (box.empty) {
         // Every point is outlying on some axis (cannot happen with >= 64 points per axis in one cloud, but
         // keep a valid box): all of them.

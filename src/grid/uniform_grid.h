@@ -86,8 +86,10 @@ struct UniformGrid {
 
 /// Fits the grid to the points (robustly: points beyond a wide quantile box are outliers and do not
 /// stretch the grid). `targetCells` is the desired total cell count (≈ vorton count), `margin` is added on
-/// every non-collapsed axis.
-UniformGrid FitGrid(const Vec3Array& points, const Vec3Array* extraPoints, std::size_t targetCells, float margin);
+/// every non-collapsed axis. `extraBox` (optional): the bounding box of all extra points (lo xyz, hi xyz)
+/// when the caller knows it; the result is the same, without a pass over the extra points.
+UniformGrid FitGrid(const Vec3Array& points, const Vec3Array* extraPoints, std::size_t targetCells, float margin,
+                    const float* extraBox = nullptr);
 
 /// Trilinear interpolation of a node field (inline: see StencilAt).
 inline Vec3 Interpolate(const UniformGrid& g, const Vec3Array& field, Vec3 p) {

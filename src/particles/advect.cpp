@@ -3,7 +3,9 @@
 // evaluates again at x + u dt/2 (second order) and moves with that velocity.
 #include "particles/advect.h"
 
+#include <algorithm>
 #include <cstdint>
+#include <limits>
 
 #include "core/finite.h"
 #include "core/parallel.h"
@@ -12,23 +14,96 @@
 
 namespace vorton::detail {
 
-bool Axpy(const Vec3Array& x, const Vec3Array& u, float s, Vec3Array* out) {
+namespace {
+
+constexpr int kLanes = 16;
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+struct AxpyResult {
+    std::uint32_t bad = 0;
+    float lo[3] = {kInf, kInf, kInf}, hi[3] = {-kInf, -kInf, -kInf};
+};
+
+// One leaf of Axpy: positions, the finiteness flag and (WithBox) 16 lanes of min/max, all in one pass.
+// InPlace: the positions are read from o* (x is out), otherwise from x* (distinct arrays), so that every
+// pointer can be __restrict and the loop vectorises.
+template <bool WithBox, bool InPlace>
+void AxpyRange(const float* __restrict x0, const float* __restrict y0, const float* __restrict z0,
+               const float* __restrict ux, const float* __restrict uy, const float* __restrict uz, float s,
+               float* __restrict ox, float* __restrict oy, float* __restrict oz, std::size_t b, std::size_t e,
+               AxpyResult* r) {
+    const float* xx = InPlace ? ox : x0;
+    const float* xy = InPlace ? oy : y0;
+    const float* xz = InPlace ? oz : z0;
+    float lo[3][kLanes], hi[3][kLanes];
+    for (int a = 0; a < 3; ++a)
+        for (int l = 0; l < kLanes; ++l) {
+            lo[a][l] = kInf;
+            hi[a][l] = -kInf;
+        }
+    std::uint32_t bad = 0;
+    for (std::size_t i0 = b; i0 < e; i0 += kLanes) {
+        const int m = int(std::min<std::size_t>(kLanes, e - i0));
+        for (int l = 0; l < m; ++l) {
+            const std::size_t i = i0 + std::size_t(l);
+            const float px = xx[i] + ux[i] * s, py = xy[i] + uy[i] * s, pz = xz[i] + uz[i] * s;
+            ox[i] = px;
+            oy[i] = py;
+            oz[i] = pz;
+            bad |= NonFiniteBit(px) | NonFiniteBit(py) | NonFiniteBit(pz);
+            if constexpr (WithBox) {
+                lo[0][l] = px < lo[0][l] ? px : lo[0][l];
+                lo[1][l] = py < lo[1][l] ? py : lo[1][l];
+                lo[2][l] = pz < lo[2][l] ? pz : lo[2][l];
+                hi[0][l] = px > hi[0][l] ? px : hi[0][l];
+                hi[1][l] = py > hi[1][l] ? py : hi[1][l];
+                hi[2][l] = pz > hi[2][l] ? pz : hi[2][l];
+            }
+        }
+    }
+    r->bad = bad;
+    for (int a = 0; a < 3; ++a)
+        for (int l = 0; l < kLanes; ++l) {
+            r->lo[a] = lo[a][l] < r->lo[a] ? lo[a][l] : r->lo[a];
+            r->hi[a] = hi[a][l] > r->hi[a] ? hi[a][l] : r->hi[a];
+        }
+}
+
+}  // namespace
+
+bool Axpy(const Vec3Array& x, const Vec3Array& u, float s, Vec3Array* out, float* box) {
     const std::size_t n = x.size();
     out->resize(n);
-    // The finiteness of what is written is checked in the same pass (NonFiniteBit): the values are in
-    // registers, a separate scan would read the arrays again.
+    // The finiteness of what is written is checked in the same pass (NonFiniteBit), and with `box` its
+    // bounding box is taken (exact min/max): the values are in registers, a separate scan would read the
+    // arrays again. out may be x (in place): each item is read before it is written.
+    const bool inPlace = out == &x;
     auto leaf = [&](std::size_t b, std::size_t e) {
-        std::uint32_t bad = 0;
-        for (std::size_t i = b; i < e; ++i) {
-            const float px = x.x[i] + u.x[i] * s, py = x.y[i] + u.y[i] * s, pz = x.z[i] + u.z[i] * s;
-            out->x[i] = px;
-            out->y[i] = py;
-            out->z[i] = pz;
-            bad |= NonFiniteBit(px) | NonFiniteBit(py) | NonFiniteBit(pz);
-        }
-        return bad;
+        AxpyResult r;
+        auto run = [&](auto kernel) {
+            kernel(inPlace ? nullptr : x.x.data(), inPlace ? nullptr : x.y.data(), inPlace ? nullptr : x.z.data(),
+                   u.x.data(), u.y.data(), u.z.data(), s, out->x.data(), out->y.data(), out->z.data(), b, e, &r);
+        };
+        if (box)
+            inPlace ? run(AxpyRange<true, true>) : run(AxpyRange<true, false>);
+        else
+            inPlace ? run(AxpyRange<false, true>) : run(AxpyRange<false, false>);
+        return r;
     };
-    return ReduceHalving<std::uint32_t>(0, n, 8192, leaf, [](std::uint32_t l, std::uint32_t r) { return l | r; }) == 0;
+    const AxpyResult r = ReduceHalving<AxpyResult>(0, n, 8192, leaf, [](AxpyResult l, const AxpyResult& q) {
+        l.bad |= q.bad;
+        for (int a = 0; a < 3; ++a) {
+            l.lo[a] = q.lo[a] < l.lo[a] ? q.lo[a] : l.lo[a];
+            l.hi[a] = q.hi[a] > l.hi[a] ? q.hi[a] : l.hi[a];
+        }
+        return l;
+    });
+    if (box)
+        for (int a = 0; a < 3; ++a) {
+            box[a] = r.lo[a];
+            box[3 + a] = r.hi[a];
+        }
+    return r.bad == 0;
 }
 
 void Advect(Simulation::Impl& sim, float dt) {
@@ -41,9 +116,10 @@ void Advect(Simulation::Impl& sim, float dt) {
     PhaseTimer timer;
     Axpy(sim.pos, sim.vel, dt, &sim.pos);
     sim.times.ms[kPhaseAdvectVortons] += timer.Lap();
-    const bool finite = Axpy(sim.tracerPos, sim.tracerVel, dt, &sim.tracerPos);
+    const bool finite = Axpy(sim.tracerPos, sim.tracerVel, dt, &sim.tracerPos, sim.tracerBox.box);
     sim.times.ms[kPhaseAdvectTracers] += timer.Lap();
     sim.verifiedFinite = finite ? unsigned(kCheckTracerPos) : 0u;
+    sim.tracerBox.valid = finite && sim.tracerPos.size() > 0;
 }
 
 }  // namespace vorton::detail

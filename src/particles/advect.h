@@ -11,7 +11,8 @@ namespace vorton::detail {
 /// evaluation (EvaluateVelocity at the start of the step) and this call.
 void Advect(Simulation::Impl& sim, float dt);
 
-/// out = x + u * s over all items (parallel, fixed chunks); true when every value written is finite.
-bool Axpy(const Vec3Array& x, const Vec3Array& u, float s, Vec3Array* out);
+/// out = x + u * s over all items (parallel, fixed chunks); true when every value written is finite. With
+/// `box`, also the bounding box of the values written (lo xyz, hi xyz).
+bool Axpy(const Vec3Array& x, const Vec3Array& u, float s, Vec3Array* out, float* box = nullptr);
 
 }  // namespace vorton::detail

@@ -248,6 +248,7 @@ void CompactVortons(Simulation::Impl& s, const std::vector<std::uint8_t>& dead) 
 // Every per-tracer array. The tracer scalars are not moved: SampleTracerScalars, which runs right after
 // this stage, resizes and overwrites them all.
 void CompactTracers(Simulation::Impl& s, const std::vector<std::uint8_t>& dead) {
+    s.tracerBox.valid = false;
     CompactVec3(s.tracerPos, dead);
     CompactVec3(s.tracerVel, dead);
     CompactVector(s.tracerAge, dead);
@@ -269,6 +270,7 @@ bool AgeAndMark(std::vector<float>& age, const std::vector<float>& lifetime, flo
 }
 
 void EmitTracers(Simulation::Impl& s, const EmitterState& em, std::size_t count, float dt) {
+    s.tracerBox.valid = false;
     const EmitterDesc& d = em.desc;
     const std::size_t base = s.tracerPos.size();
     const std::size_t n = base + count;

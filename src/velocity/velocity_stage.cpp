@@ -100,7 +100,10 @@ void EvaluateVelocity(Simulation::Impl& sim, const Vec3Array& vpos, const Vec3Ar
 
     // 1. Grid around vortons and tracers, ~one cell per vorton, margin of one (largest) vorton radius.
     const float margin = sim.radius.empty() ? 0.0f : *std::max_element(sim.radius.begin(), sim.radius.end());
-    vc.grid = FitGrid(vpos, haveTracers ? tpos : nullptr, std::max<std::size_t>(vpos.size(), 1), margin);
+    const bool boxKnown = haveTracers && tpos == &sim.tracerPos && sim.tracerBox.valid;
+    vc.grid = FitGrid(vpos, haveTracers ? tpos : nullptr, std::max<std::size_t>(vpos.size(), 1), margin,
+                      boxKnown ? sim.tracerBox.box : nullptr);
+    sim.tracerBox.valid = false;  // used once: the next fit follows the next advection
     vc.velocityGrid = vc.grid;
     vc.grid.NodePositions(&vc.nodePositions);
 
