@@ -185,3 +185,29 @@ TEST(Grid, VectorisedSamplingEqualsScalarInterpolationBitForBit) {
         EXPECT_TRUE(std::isnan(out.x[probe]));
     }
 }
+
+// A known box of the extra points (the tracer box the advection pass takes) gives exactly the grid of a fit
+// that reads them; with a stray extra point beyond the allowed range it is not used (the fit reads them).
+TEST(Grid, KnownExtraBoxGivesTheSameFit) {
+    const Vec3Array v = RandomPoints(2000, 1.0f, 11);
+    for (const bool stray : {false, true}) {
+        Vec3Array t = RandomPoints(50000, 1.5f, 12);
+        if (stray) t.push_back({1e6f, 0.0f, 0.0f});
+        float box[6] = {t.x[0], t.y[0], t.z[0], t.x[0], t.y[0], t.z[0]};
+        for (std::size_t i = 0; i < t.size(); ++i) {
+            const Vec3 p = t.get(i);
+            for (int a = 0; a < 3; ++a) {
+                box[a] = std::min(box[a], p[a]);
+                box[3 + a] = std::max(box[3 + a], p[a]);
+            }
+        }
+        const UniformGrid read = FitGrid(v, &t, v.size(), 0.05f);
+        const UniformGrid known = FitGrid(v, &t, v.size(), 0.05f, box);
+        for (int a = 0; a < 3; ++a) {
+            EXPECT_EQ(read.min[a], known.min[a]) << "stray " << stray;
+            EXPECT_EQ(read.cell[a], known.cell[a]);
+            EXPECT_EQ(read.nodes[a], known.nodes[a]);
+        }
+        EXPECT_LT(read.Max().x, 10.0f);  // the stray point never stretches the grid
+    }
+}
