@@ -118,6 +118,12 @@ std::unique_ptr<Simulation> Ring(int vortons, int tracers, int threads, bool fir
     return sim;
 }
 
+double Median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t m = v.size();
+    return m % 2 ? v[m / 2] : 0.5 * (v[m / 2 - 1] + v[m / 2]);
+}
+
 // Median ms per step over `steps` after `warm` warm-up steps (the median: a shared 2-vCPU machine has
 // neighbours, and one preempted step must not move the figure); optionally the mean phase times.
 double MsPerStep(Simulation& sim, int warm, int steps, PhaseTimes* phases = nullptr) {
@@ -130,9 +136,28 @@ double MsPerStep(Simulation& sim, int warm, int steps, PhaseTimes* phases = null
         if (phases)
             for (int p = 0; p < PhaseTimes::kCount; ++p) phases->ms[p] += sim.LastPhaseTimes().ms[p] / steps;
     }
-    std::sort(ms.begin(), ms.end());
-    const std::size_t m = ms.size();
-    return m % 2 ? ms[m / 2] : 0.5 * (ms[m / 2 - 1] + ms[m / 2]);
+    return Median(ms);
+}
+
+// MsPerStep of two simulations stepped alternately; the mean phase times of the second in *phases.
+void MsPerStepAlternating(Simulation& a, Simulation& b, int warm, int steps, double* msA, double* msB,
+                          PhaseTimes* phases) {
+    for (int k = 0; k < warm; ++k) {
+        a.Step(1.0f / 30.0f);
+        b.Step(1.0f / 30.0f);
+    }
+    std::vector<double> ta(std::size_t(std::max(steps, 1))), tb(ta.size());
+    for (int k = 0; k < steps; ++k) {
+        double t0 = Now();
+        a.Step(1.0f / 30.0f);
+        ta[std::size_t(k)] = 1e3 * (Now() - t0);
+        t0 = Now();
+        b.Step(1.0f / 30.0f);
+        tb[std::size_t(k)] = 1e3 * (Now() - t0);
+        for (int p = 0; p < PhaseTimes::kCount; ++p) phases->ms[p] += b.LastPhaseTimes().ms[p] / steps;
+    }
+    *msA = Median(ta);
+    *msB = Median(tb);
 }
 
 void Row(const char* metric, double value, const char* unit, const char* target) {
@@ -193,13 +218,14 @@ int RunPerf(bool quick) {
     }
 
     // 3. Reference load (the article sample's ring: ~1000 vortons + 256 000 tracers), 1 and 2 threads.
+    // The two runs step alternately (1 thread, then 2, then 1 ...), so that both see the same state of a
+    // shared machine (its speed drifts by tens of percent within a minute); medians of each.
     double ms1 = 0, ms2 = 0;
     {
         auto sim1 = Ring(1000, 256000, 1, false);
-        ms1 = MsPerStep(*sim1, 2, steps);
         auto sim2 = Ring(1000, 256000, 2, false);
         PhaseTimes ph;
-        ms2 = MsPerStep(*sim2, 2, steps, &ph);
+        MsPerStepAlternating(*sim1, *sim2, 2, 2 * steps, &ms1, &ms2, &ph);
         PrintPhases("reference load (2 threads)", ph);
         Row("speedup_2_threads", ms1 / ms2, "ratio", ">=1.7");
         Row("ms_step_reference_load", ms2, "ms", "<=6");

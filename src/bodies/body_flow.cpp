@@ -68,8 +68,9 @@ struct FlowConstants {
     float sx0, sy0, sz0, ux0, uy0, uz0, spin, displace, cx, cy, cz, re3, half;
 };
 
-// Returns 1 when a value written is not finite (checked as it is written: see NonFiniteBit).
-std::uint32_t FlowRange(const FlowConstants k, float dt, std::size_t count, float* __restrict px,
+// Returns 1 when a value written is not finite (checked as it is written: see NonFiniteBit). Cloned per ISA
+// like the velocity kernels (per-lane IEEE operations in the same order: the same bits on every machine).
+__attribute__((target_clones("avx512f", "avx2", "default"))) std::uint32_t FlowRange(const FlowConstants k, float dt, std::size_t count, float* __restrict px,
                         float* __restrict py, float* __restrict pz, float* __restrict vx, float* __restrict vy,
                         float* __restrict vz) {
     std::uint32_t bad = 0;
@@ -97,6 +98,22 @@ std::uint32_t FlowRange(const FlowConstants k, float dt, std::size_t count, floa
     return bad;
 }
 
+// mask[i] bit q: particle i in the sphere (centre[q], reach2[q]): Dot(x - c, x - c) <= reach^2, the same
+// floats as PrepareTracerContacts' test. Vectorised over the particles, one body after the other.
+__attribute__((target_clones("avx512f", "avx2", "default"))) void MaskRange(
+    const std::vector<Vec3>& centre, const std::vector<float>& reach2, std::size_t count, const float* __restrict px,
+    const float* __restrict py, const float* __restrict pz, std::uint8_t* __restrict mask) {
+    for (std::size_t i = 0; i < count; ++i) mask[i] = 0;
+    for (std::size_t q = 0; q < centre.size(); ++q) {
+        const float cx = centre[q].x, cy = centre[q].y, cz = centre[q].z, r2 = reach2[q];
+        const std::uint8_t bit = std::uint8_t(1u << q);
+        for (std::size_t i = 0; i < count; ++i) {
+            const float dx = px[i] - cx, dy = py[i] - cy, dz = pz[i] - cz;
+            mask[i] |= dx * dx + dy * dy + dz * dz <= r2 ? bit : std::uint8_t(0);
+        }
+    }
+}
+
 FlowConstants Constants(const FlowParams& p) {
     return {p.strength.x, p.strength.y, p.strength.z, p.relative.x, p.relative.y, p.relative.z,
             p.spin ? 1.0f : 0.0f, p.displace ? 1.0f : 0.0f, p.c.x, p.c.y, p.c.z, p.re3, 0.5f * p.re3};
@@ -121,14 +138,7 @@ bool ApplyAll(const std::vector<FlowConstants>& flows, const std::vector<Vec3>& 
         for (const FlowConstants& k : flows)
             bad |= FlowRange(k, dt, e - b, px, py, pz, vel->x.data() + b, vel->y.data() + b, vel->z.data() + b);
         if (!mask) return bad;
-        for (std::size_t i = 0; i < e - b; ++i) {
-            unsigned m = 0;
-            for (std::size_t q = 0; q < centre.size(); ++q) {
-                const Vec3 rel = Vec3{px[i], py[i], pz[i]} - centre[q];
-                m |= unsigned(Dot(rel, rel) <= reach2[q]) << q;
-            }
-            mask[b + i] = std::uint8_t(m);
-        }
+        MaskRange(centre, reach2, e - b, px, py, pz, mask + b);
         return bad;
     };
     return ReduceHalving<std::uint32_t>(0, n, 4096, leaf, [](std::uint32_t l, std::uint32_t r) { return l | r; }) == 0;
