@@ -63,16 +63,15 @@ Vec3 Flow(const FlowParams& p, Vec3 x) {
 }
 
 // The same formulas as Flow(), written branch-free over plain arrays so that the loop vectorises (the
-// per-particle cost is what the stage pays for every body and every particle).
-struct FlowConstants {
-    float sx0, sy0, sz0, ux0, uy0, uz0, spin, displace, cx, cy, cz, re3, half;
-};
+// per-particle cost is what the stage pays for every body and every particle); the constants of one body
+// are a BodyFlowConstants (body_scratch.h).
+using FlowConstants = BodyFlowConstants;
 
 // Returns 1 when a value written is not finite (checked as it is written: see NonFiniteBit). Cloned per ISA
 // like the velocity kernels (per-lane IEEE operations in the same order: the same bits on every machine).
-__attribute__((target_clones("avx512f", "avx2", "default"))) std::uint32_t FlowRange(const FlowConstants k, float dt, std::size_t count, float* __restrict px,
-                        float* __restrict py, float* __restrict pz, float* __restrict vx, float* __restrict vy,
-                        float* __restrict vz) {
+__attribute__((target_clones("avx512f", "avx2", "default"))) std::uint32_t FlowRange(
+    const FlowConstants k, float dt, std::size_t count, float* __restrict px, float* __restrict py,
+    float* __restrict pz, float* __restrict vx, float* __restrict vy, float* __restrict vz) {
     std::uint32_t bad = 0;
     for (std::size_t i = 0; i < count; ++i) {
         const float sx = px[i] - k.cx, sy = py[i] - k.cy, sz = pz[i] - k.cz;
@@ -141,16 +140,20 @@ bool ApplyAll(const std::vector<FlowConstants>& flows, const std::vector<Vec3>& 
         MaskRange(centre, reach2, e - b, px, py, pz, mask + b);
         return bad;
     };
-    return ReduceHalving<std::uint32_t>(0, n, 4096, leaf, [](std::uint32_t l, std::uint32_t r) { return l | r; }) == 0;
+    auto combine = [](std::uint32_t l, std::uint32_t r) { return l | r; };
+    return ReduceHalving<std::uint32_t>(0, n, 4096, leaf, combine) == 0;
 }
 
 }  // namespace
 
 void AdvectByBodyFlows(Simulation::Impl& sim, float dt) {
     BodyScratch& bs = sim.bodyScratch;
-    std::vector<FlowConstants> flows;
-    std::vector<Vec3> centre;
-    std::vector<float> reach2;
+    std::vector<FlowConstants>& flows = bs.flows;
+    std::vector<Vec3>& centre = bs.flowCentre;
+    std::vector<float>& reach2 = bs.flowReach2;
+    flows.clear();
+    centre.clear();
+    reach2.clear();
     for (const BodyInfo& info : sim.bodies) {
         const FlowParams p = Params(info.desc, sim.settings.ambientVelocity);
         if (p.spin || p.displace) flows.push_back(Constants(p));

@@ -13,6 +13,12 @@ namespace vorton::detail {
 /// Bodies whose tracer contact candidates the body-flow pass marks (bits of a byte per tracer).
 constexpr std::size_t kMaskedBodies = 8;
 
+/// One body's flow (body_flow.cpp) as plain constants for the vectorised particle loop: spin strength,
+/// velocity relative to the ambient flow, spin and displacement switches, centre, R_e^3 and R_e^3 / 2.
+struct BodyFlowConstants {
+    float sx0, sy0, sz0, ux0, uy0, uz0, spin, displace, cx, cy, cz, re3, half;
+};
+
 struct BodyScratch {
     std::vector<std::uint8_t> touching;   ///< Per vorton: inside the boundary band of the current body.
     std::vector<std::uint32_t> contacts;  ///< Touching vortons in id order.
@@ -26,6 +32,9 @@ struct BodyScratch {
     std::vector<std::uint8_t> tracerMask;       ///< Per tracer: bit b = candidate of body b (b < 8).
     std::vector<std::uint32_t> movedTracers;    ///< Tracers the collisions moved so far this step.
     std::vector<std::uint32_t> candidates, chunkCounts;
+    std::vector<BodyFlowConstants> flows;  ///< The bodies that induce a flow this step.
+    std::vector<Vec3> flowCentre;          ///< Centres of the first kMaskedBodies bodies (contact candidates).
+    std::vector<float> flowReach2;         ///< Their (bounding radius + clearance)^2.
     bool tracersFinite = false;  ///< Every tracer position and velocity the stage wrote so far is finite.
 };
 

@@ -40,9 +40,9 @@ GridConstants Constants(const UniformGrid& g) {
     return k;
 }
 
-// One axis of the stencil for 16 lanes: node index times the axis stride added to base, fraction in f, and
-// the inside test folded into in. Plain value selects (no std::min/max references) so that the loop
-// if-converts and vectorises; the selects are exactly StencilNode / StencilFraction.
+// One axis of the stencil for 16 lanes (StencilNode / StencilFraction, as StencilAt): node index times the
+// axis stride added to base, fraction in f, and the inside test folded into in. The loop vectorises
+// because the library is built with -fno-trapping-math (the float selects may then be if-converted).
 inline __attribute__((always_inline)) void StencilAxis16(const float* __restrict p, float lo, float hi, float cell,
                                                          float top, int stride, float* __restrict f,
                                                          int* __restrict base, int* __restrict in) {
@@ -50,16 +50,13 @@ inline __attribute__((always_inline)) void StencilAxis16(const float* __restrict
         const float x = p[l];
         in[l] &= int(x >= lo) & int(x <= hi);
         const float t = (x - lo) / cell;
-        const float c0 = top < t ? top : t;       // std::min(t, top)
-        const int i = int(0.0f < c0 ? c0 : 0.0f);  // std::max(0.0f, .): a NaN t gives node 0
-        const float d = t - float(i);
-        const float d0 = d < 0.0f ? 0.0f : d;      // std::max(d, 0.0f)
-        f[l] = 1.0f < d0 ? 1.0f : d0;              // std::min(., 1.0f)
+        const int i = StencilNode(t, top);
+        f[l] = StencilFraction(t, i);
         base[l] += i * stride;
     }
 }
 
-// Channels 0..C-1 of a packed field (4 floats per node) at 16 points (p*[0..15]), into r. Each lane sums its
+// The 4 channels of a packed field (4 floats per node) at 16 points (p*[0..15]), into r. Each lane sums its
 // 8 corners in Stencil order (c = di + 2 dj + 4 dk) from 0, exactly as Interpolate does: corner weights
 // across the lanes (vectorised), then per lane one 16-byte load per corner, the channels side by side.
 // Returns the inside flags in `in`.
@@ -121,7 +118,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) unsigned SampleBloc
             ox[l] = r[0][l];
             oy[l] = r[1][l];
             oz[l] = r[2][l];
-            bad |= unsigned(!IsFinite(Vec3{r[0][l], r[1][l], r[2][l]}));
+            bad |= NonFiniteBit(r[0][l]) | NonFiniteBit(r[1][l]) | NonFiniteBit(r[2][l]);
         }
     }
     return outs | bad << 8;

@@ -18,7 +18,7 @@ namespace vorton::detail {
 /// One axis of a trilinear stencil from t = (x - min) / cell (in cells): the lower node
 /// clamp(floor(t), 0, top) with top = nodes - 2, and the fraction clamp(t - i, 0, 1). floor commutes with
 /// the integer clamp and t >= 0 after it, so truncation is floor (no libm call; vectorises); the operand
-/// order sends a NaN t to node 0. Shared by StencilAt, the vectorised sampler and the tracer scalars.
+/// order sends a NaN t to node 0. Shared by StencilAt and the vectorised sampler (velocity, tracer scalars).
 inline int StencilNode(float t, float top) { return int(std::max(0.0f, std::min(t, top))); }
 inline float StencilFraction(float t, int i) { return std::min(std::max(t - float(i), 0.0f), 1.0f); }
 

@@ -154,9 +154,10 @@ void SampleTracerScalars(Simulation::Impl& s) {
         return;
     }
     // The finiteness of the values is checked as they are written (the emit stage then skips the scan).
-    const bool finite = ReduceHalving<bool>(
-        0, nt, 8192, [&](std::size_t b, std::size_t e) { return InterpolateChannels(g.grid, g.packed, comb ? 4 : 1, s.tracerPos, b, e, out, t0); },
-        [](bool l, bool r) { return l && r; });
+    auto leaf = [&](std::size_t b, std::size_t e) {
+        return InterpolateChannels(g.grid, g.packed, comb ? 4 : 1, s.tracerPos, b, e, out, t0);
+    };
+    const bool finite = ReduceHalving<bool>(0, nt, 8192, leaf, [](bool l, bool r) { return l && r; });
     if (finite) s.verifiedFinite |= kCheckScalars;
 }
 

@@ -58,13 +58,15 @@ bool SampleParticles(Simulation::Impl& sim, const Vec3Array& p, Vec3Array* u) {
     u->resize(n);
     std::vector<std::uint8_t>& outside = vc.outsideFlags;
     outside.resize(n);
-    const SampleCount count = ReduceHalving<SampleCount>(
-        0, n, 8192, [&](std::size_t b, std::size_t e) { return InterpolateRange(vc.velocityGrid, vc.packedVelocity, p, b, e, u, outside.data()); },
-        [](SampleCount l, const SampleCount& r) {
-            l.outside += r.outside;
-            l.nonFinite |= r.nonFinite;
-            return l;
-        });
+    auto leaf = [&](std::size_t b, std::size_t e) {
+        return InterpolateRange(vc.velocityGrid, vc.packedVelocity, p, b, e, u, outside.data());
+    };
+    auto combine = [](SampleCount l, const SampleCount& r) {
+        l.outside += r.outside;
+        l.nonFinite |= r.nonFinite;
+        return l;
+    };
+    const SampleCount count = ReduceHalving<SampleCount>(0, n, 8192, leaf, combine);
     vc.outsideIndex.clear();
     if (count.outside == 0) return !count.nonFinite;
     for (std::size_t i = 0; i < n; ++i)
@@ -75,7 +77,8 @@ bool SampleParticles(Simulation::Impl& sim, const Vec3Array& p, Vec3Array* u) {
     DirectVelocity(vc.sources, t, &vc.scratchVelocity);
     bool finite = !count.nonFinite;
     for (std::size_t o = 0; o < vc.outsideIndex.size(); ++o) {
-        const Vec3 v = vc.scratchVelocity.get(o) + sim.settings.ambientVelocity;  // outliers: no node, so no ambient yet
+        // Outliers were summed directly, without the ambient flow the nodes carry: added here.
+        const Vec3 v = vc.scratchVelocity.get(o) + sim.settings.ambientVelocity;
         u->set(vc.outsideIndex[o], v);
         finite = finite && IsFinite(v);
     }
