@@ -127,7 +127,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) unsigned SampleBloc
 // Scalars: channels 0..C-1 of 16 points into out[c][0..count) (null: skipped), 0 outside the grid, with
 // offset0 added to channel 0. Returns 1 when a value written is not finite.
 template <int C>
-__attribute__((target_clones("avx512f", "avx2", "default"))) std::uint32_t ScalarBlock16(
+inline __attribute__((always_inline)) std::uint32_t ScalarBlock16(
     const GridConstants& k, const float* __restrict field, const float* __restrict px, const float* __restrict py,
     const float* __restrict pz, int count, float* const* out, float offset0) {
     alignas(64) float r[4][kLanes];
@@ -144,6 +144,18 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) std::uint32_t Scala
         }
     }
     return bad;
+}
+
+// The two channel counts the tracer scalars use, cloned per ISA (clang does not clone function templates).
+__attribute__((target_clones("avx512f", "avx2", "default"))) std::uint32_t ScalarBlock16x1(
+    const GridConstants& k, const float* __restrict field, const float* __restrict px, const float* __restrict py,
+    const float* __restrict pz, int count, float* const* out, float offset0) {
+    return ScalarBlock16<1>(k, field, px, py, pz, count, out, offset0);
+}
+__attribute__((target_clones("avx512f", "avx2", "default"))) std::uint32_t ScalarBlock16x4(
+    const GridConstants& k, const float* __restrict field, const float* __restrict px, const float* __restrict py,
+    const float* __restrict pz, int count, float* const* out, float offset0) {
+    return ScalarBlock16<4>(k, field, px, py, pz, count, out, offset0);
 }
 
 // Pads a partial block of points with copies of the grid's first node (inside; results never stored).
@@ -224,8 +236,8 @@ bool InterpolateChannels(const UniformGrid& g, const PackedField& field, int cha
     const float* f4 = field.xyz0.data();
     std::uint32_t bad = 0;
     auto block = [&](const float* px, const float* py, const float* pz, int count, float* const* o) {
-        bad |= channels == 1 ? ScalarBlock16<1>(k, f4, px, py, pz, count, o, offset0)
-                             : ScalarBlock16<4>(k, f4, px, py, pz, count, o, offset0);
+        bad |= channels == 1 ? ScalarBlock16x1(k, f4, px, py, pz, count, o, offset0)
+                             : ScalarBlock16x4(k, f4, px, py, pz, count, o, offset0);
     };
     auto at = [&](std::size_t i, float** o) {
         for (int c = 0; c < 4; ++c) o[c] = c < channels && out[c] ? out[c] + i : nullptr;

@@ -84,8 +84,8 @@ Box BulkBox(const Vec3Array& p, const float allowLo[3], const float allowHi[3]) 
                                 (z >= allowLo[2]) & (z <= allowHi[2]);
                 const float v[3] = {x, y, z};
                 for (int a = 0; a < 3; ++a) {  // & (not &&): no branch, so the lane loop vectorises
-                    lo[a][l] = in & (v[a] < lo[a][l]) ? v[a] : lo[a][l];
-                    hi[a][l] = in & (v[a] > hi[a][l]) ? v[a] : hi[a][l];
+                    lo[a][l] = (in & (v[a] < lo[a][l])) ? v[a] : lo[a][l];
+                    hi[a][l] = (in & (v[a] > hi[a][l])) ? v[a] : hi[a][l];
                 }
             };
             std::size_t i = b;
