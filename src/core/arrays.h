@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 #include "vorton/math.h"
@@ -19,6 +20,54 @@ inline std::uint32_t NonFiniteBit(float x) {
     std::memcpy(&bits, &x, sizeof bits);
     return std::uint32_t((bits & 0x7f800000u) == 0x7f800000u);
 }
+
+/// An axis-aligned box; empty (lo > hi) as initialised. Min and max are exact, so merging boxes in any order
+/// gives the same bits.
+struct Bounds {
+    static constexpr float kInf = std::numeric_limits<float>::infinity();
+    float lo[3] = {kInf, kInf, kInf}, hi[3] = {-kInf, -kInf, -kInf};
+    bool Empty() const { return !(lo[0] <= hi[0]); }
+    void Merge(const Bounds& b) {
+        for (int a = 0; a < 3; ++a) {
+            lo[a] = b.lo[a] < lo[a] ? b.lo[a] : lo[a];
+            hi[a] = b.hi[a] > hi[a] ? b.hi[a] : hi[a];
+        }
+    }
+};
+
+/// 16 lanes of Bounds for a pass over particles: lane l takes particle l of each block of 16, so the loop
+/// over the lanes vectorises (branch-free selects); Fold() is the box of every particle added.
+struct LaneBounds16 {
+    static constexpr int kLanes = 16;
+    float lo[3][kLanes], hi[3][kLanes];
+    LaneBounds16() {
+        for (int a = 0; a < 3; ++a)
+            for (int l = 0; l < kLanes; ++l) {
+                lo[a][l] = Bounds::kInf;
+                hi[a][l] = -Bounds::kInf;
+            }
+    }
+    /// Adds (x, y, z) to lane l when `in` (& rather than a branch, so that callers' lane loops vectorise).
+    void Add(int l, float x, float y, float z, bool in = true) {
+        const float v[3] = {x, y, z};
+        for (int a = 0; a < 3; ++a) {
+            lo[a][l] = (in & (v[a] < lo[a][l])) ? v[a] : lo[a][l];
+            hi[a][l] = (in & (v[a] > hi[a][l])) ? v[a] : hi[a][l];
+        }
+    }
+    Bounds Fold() const {
+        Bounds b;
+        for (int l = 0; l < kLanes; ++l) {
+            Bounds lane;
+            for (int a = 0; a < 3; ++a) {
+                lane.lo[a] = lo[a][l];
+                lane.hi[a] = hi[a][l];
+            }
+            b.Merge(lane);
+        }
+        return b;
+    }
+};
 
 struct Vec3Array {
     std::vector<float> x, y, z;

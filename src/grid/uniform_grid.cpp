@@ -44,65 +44,30 @@ void AllowedRange(std::vector<float>& scratch, float* allowLo, float* allowHi) {
 // the selection alone cost 0.4 ms per step of the 256k-tracer reference load.)
 constexpr std::size_t kQuantileSample = 4096;
 
-// Bounding box of the points inside the allowed box, a deterministic parallel reduction (min/max are
-// exact anyway, so the result is the serial one for any thread count).
-struct Box {
-    float lo[3], hi[3];
-    bool empty = true;
-    void Add(const float c[3]) {
-        for (int a = 0; a < 3; ++a) {
-            lo[a] = empty ? c[a] : std::min(lo[a], c[a]);
-            hi[a] = empty ? c[a] : std::max(hi[a], c[a]);
-        }
-        empty = false;
-    }
-    void Add(const Box& b) {
-        if (b.empty) return;
-        Add(b.lo);
-        Add(b.hi);
-    }
-};
-
-// Branch-free over 16 lanes (each lane keeps its own min/max, combined at the end; min/max are exact, so
-// this is the serial box): a tracer-heavy step reads 3 MB here.
-Box BulkBox(const Vec3Array& p, const float allowLo[3], const float allowHi[3]) {
-    constexpr int kLanes = 16;
-    constexpr float kInf = std::numeric_limits<float>::infinity();
-    return ReduceHalving<Box>(
+// Bounding box of the points inside the allowed box: 16 lanes of min/max per leaf, a deterministic parallel
+// reduction (min/max are exact, so the result is the serial one for any thread count). A tracer-heavy step
+// reads 3 MB here when the tracers' box is not known.
+Bounds BulkBox(const Vec3Array& p, const float allowLo[3], const float allowHi[3]) {
+    constexpr int kLanes = LaneBounds16::kLanes;
+    return ReduceHalving<Bounds>(
         0, p.size(), 16384,
         [&](std::size_t b, std::size_t e) {
-            float lo[3][kLanes], hi[3][kLanes];
-            for (int a = 0; a < 3; ++a)
-                for (int l = 0; l < kLanes; ++l) {
-                    lo[a][l] = kInf;
-                    hi[a][l] = -kInf;
-                }
-            const float* c[3] = {p.x.data(), p.y.data(), p.z.data()};
+            LaneBounds16 lanes;
+            const float *px = p.x.data(), *py = p.y.data(), *pz = p.z.data();
             auto lane = [&](std::size_t i, int l) {
-                const float x = c[0][i], y = c[1][i], z = c[2][i];
+                const float x = px[i], y = py[i], z = pz[i];
                 const bool in = (x >= allowLo[0]) & (x <= allowHi[0]) & (y >= allowLo[1]) & (y <= allowHi[1]) &
                                 (z >= allowLo[2]) & (z <= allowHi[2]);
-                const float v[3] = {x, y, z};
-                for (int a = 0; a < 3; ++a) {  // & (not &&): no branch, so the lane loop vectorises
-                    lo[a][l] = (in & (v[a] < lo[a][l])) ? v[a] : lo[a][l];
-                    hi[a][l] = (in & (v[a] > hi[a][l])) ? v[a] : hi[a][l];
-                }
+                lanes.Add(l, x, y, z, in);
             };
             std::size_t i = b;
             for (; i + kLanes <= e; i += kLanes)
                 for (int l = 0; l < kLanes; ++l) lane(i + l, l);
             for (int l = 0; i < e; ++i, ++l) lane(i, l);
-            Box box;
-            for (int l = 0; l < kLanes; ++l) {
-                if (!(lo[0][l] <= hi[0][l])) continue;  // no point in this lane
-                const float a[3] = {lo[0][l], lo[1][l], lo[2][l]}, z[3] = {hi[0][l], hi[1][l], hi[2][l]};
-                box.Add(a);
-                box.Add(z);
-            }
-            return box;
+            return lanes.Fold();
         },
-        [](Box l, const Box& r) {
-            l.Add(r);
+        [](Bounds l, const Bounds& r) {
+            l.Merge(r);
             return l;
         });
 }
@@ -153,26 +118,28 @@ UniformGrid FitGrid(const Vec3Array& points, const Vec3Array* extra, std::size_t
     // The box of the bulk: the points inside the allowed range on every axis. (Per-axis bounds would keep
     // an outlier's in-range coordinates: a vorton at (1e6, 0, 0) pinned the z range of a ring rising
     // along z at z = 0, so the cells grew with the ring's travel and the mollification with them.)
-    Box box = BulkBox(points, allowLo, allowHi);
+    Bounds box = BulkBox(points, allowLo, allowHi);
     // The extra points' box is known: when it lies in the allowed range every extra point does, and it is
     // their bulk box (without reading them).
     bool known = extra && extraBox && extra->size() > 0;
     for (int a = 0; a < 3 && known; ++a) known = extraBox[a] >= allowLo[a] && extraBox[3 + a] <= allowHi[a];
     if (known) {
-        Box e;
-        e.Add(extraBox);
-        e.Add(extraBox + 3);
-        box.Add(e);
+        Bounds e;
+        for (int a = 0; a < 3; ++a) {
+            e.lo[a] = extraBox[a];
+            e.hi[a] = extraBox[3 + a];
+        }
+        box.Merge(e);
     } else if (extra) {
-        box.Add(BulkBox(*extra, allowLo, allowHi));
+        box.Merge(BulkBox(*extra, allowLo, allowHi));
     }
-    if (box.empty) {
+    if (box.Empty()) {
         // Every point is outlying on some axis (cannot happen with >= 64 points per axis in one cloud, but
         // keep a valid box): all of them.
-        constexpr float kInf = std::numeric_limits<float>::infinity();
+        constexpr float kInf = Bounds::kInf;
         const float everyLo[3] = {-kInf, -kInf, -kInf}, everyHi[3] = {kInf, kInf, kInf};
         box = BulkBox(points, everyLo, everyHi);
-        if (extra) box.Add(BulkBox(*extra, everyLo, everyHi));
+        if (extra) box.Merge(BulkBox(*extra, everyLo, everyHi));
     }
     for (int a = 0; a < 3; ++a) {
         lo[a] = box.lo[a];

@@ -120,7 +120,7 @@ void PackField(const Vec3Array& field, PackedField* out);
 /// the others are left unwritten and flagged outside[i] = 1 (inside ones 0). Vectorised across points
 /// with the same per-lane arithmetic as Interpolate: the same bits on every ISA (grid_sample.cpp).
 SampleCount InterpolateRange(const UniformGrid& g, const PackedField& field, const Vec3Array& p, std::size_t begin,
-                      std::size_t end, Vec3Array* out, std::uint8_t* outside);
+                             std::size_t end, Vec3Array* out, std::uint8_t* outside);
 /// Channels 0..channels-1 (1 or 4) of a packed field at the points [begin, end) into out[c][i] (a null
 /// out[c] is skipped), 0 outside the grid, offset0 added to channel 0 (the tracer scalars: ambient
 /// temperature + excess). Vectorised like InterpolateRange. Returns true when every value written is finite.

@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <limits>
 
 #include "core/finite.h"
 #include "core/parallel.h"
@@ -16,12 +15,11 @@ namespace vorton::detail {
 
 namespace {
 
-constexpr int kLanes = 16;
-constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr int kLanes = LaneBounds16::kLanes;
 
 struct AxpyResult {
     std::uint32_t bad = 0;
-    float lo[3] = {kInf, kInf, kInf}, hi[3] = {-kInf, -kInf, -kInf};
+    Bounds box;
 };
 
 // One leaf of Axpy: positions, the finiteness flag and (WithBox) 16 lanes of min/max, all in one pass.
@@ -35,12 +33,7 @@ void AxpyRange(const float* __restrict x0, const float* __restrict y0, const flo
     const float* xx = InPlace ? ox : x0;
     const float* xy = InPlace ? oy : y0;
     const float* xz = InPlace ? oz : z0;
-    float lo[3][kLanes], hi[3][kLanes];
-    for (int a = 0; a < 3; ++a)
-        for (int l = 0; l < kLanes; ++l) {
-            lo[a][l] = kInf;
-            hi[a][l] = -kInf;
-        }
+    LaneBounds16 lanes;
     std::uint32_t bad = 0;
     for (std::size_t i0 = b; i0 < e; i0 += kLanes) {
         const int m = int(std::min<std::size_t>(kLanes, e - i0));
@@ -51,22 +44,11 @@ void AxpyRange(const float* __restrict x0, const float* __restrict y0, const flo
             oy[i] = py;
             oz[i] = pz;
             bad |= NonFiniteBit(px) | NonFiniteBit(py) | NonFiniteBit(pz);
-            if constexpr (WithBox) {
-                lo[0][l] = px < lo[0][l] ? px : lo[0][l];
-                lo[1][l] = py < lo[1][l] ? py : lo[1][l];
-                lo[2][l] = pz < lo[2][l] ? pz : lo[2][l];
-                hi[0][l] = px > hi[0][l] ? px : hi[0][l];
-                hi[1][l] = py > hi[1][l] ? py : hi[1][l];
-                hi[2][l] = pz > hi[2][l] ? pz : hi[2][l];
-            }
+            if constexpr (WithBox) lanes.Add(l, px, py, pz);
         }
     }
     r->bad = bad;
-    for (int a = 0; a < 3; ++a)
-        for (int l = 0; l < kLanes; ++l) {
-            r->lo[a] = lo[a][l] < r->lo[a] ? lo[a][l] : r->lo[a];
-            r->hi[a] = hi[a][l] > r->hi[a] ? hi[a][l] : r->hi[a];
-        }
+    if constexpr (WithBox) r->box = lanes.Fold();
 }
 
 }  // namespace
@@ -92,16 +74,13 @@ bool Axpy(const Vec3Array& x, const Vec3Array& u, float s, Vec3Array* out, float
     };
     const AxpyResult r = ReduceHalving<AxpyResult>(0, n, 8192, leaf, [](AxpyResult l, const AxpyResult& q) {
         l.bad |= q.bad;
-        for (int a = 0; a < 3; ++a) {
-            l.lo[a] = q.lo[a] < l.lo[a] ? q.lo[a] : l.lo[a];
-            l.hi[a] = q.hi[a] > l.hi[a] ? q.hi[a] : l.hi[a];
-        }
+        l.box.Merge(q.box);
         return l;
     });
     if (box)
         for (int a = 0; a < 3; ++a) {
-            box[a] = r.lo[a];
-            box[3 + a] = r.hi[a];
+            box[a] = r.box.lo[a];
+            box[3 + a] = r.box.hi[a];
         }
     return r.bad == 0;
 }

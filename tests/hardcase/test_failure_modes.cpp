@@ -26,6 +26,16 @@ const char* kHotScene = R"({"simulation": {"stretch_limit": 0, "viscosity": 0, "
      {"position": [0, 0, 0], "vorticity": [1e30, 0, 1e30], "radius": 0.1},
      {"position": [0.05, 0.02, 0], "vorticity": [0, 1e30, 0], "radius": 0.1}]}]})";
 
+// The state saves, restores and keeps its hash (the fuzz findings below made one of these fail).
+void ExpectSnapshotRoundTrip(Simulation& sim) {
+    std::vector<std::uint8_t> snap;
+    ASSERT_TRUE(sim.SaveSnapshot(&snap).ok());
+    const std::uint64_t hash = sim.StateHash();
+    const Status restored = sim.RestoreSnapshot(snap.data(), snap.size());
+    ASSERT_TRUE(restored.ok()) << restored.message;
+    EXPECT_EQ(sim.StateHash(), hash);
+}
+
 }  // namespace
 
 TEST(HardFailure, ForcedNaNIsReportedWhereItAppears) {
@@ -282,12 +292,7 @@ TEST(HardFailure, HugeBodySpinKeepsAUnitOrientationAndARestorableSnapshot) {
     ASSERT_TRUE(sim->GetBodyState(h, &state).ok());
     const Quat q = state.orientation;
     EXPECT_NEAR(double(q.w) * q.w + double(q.x) * q.x + double(q.y) * q.y + double(q.z) * q.z, 1.0, 1e-5);
-    std::vector<std::uint8_t> snap;
-    ASSERT_TRUE(sim->SaveSnapshot(&snap).ok());
-    const std::uint64_t hash = sim->StateHash();
-    const Status restored = sim->RestoreSnapshot(snap.data(), snap.size());
-    ASSERT_TRUE(restored.ok()) << restored.message;
-    EXPECT_EQ(sim->StateHash(), hash);
+    ExpectSnapshotRoundTrip(*sim);
 }
 
 // Fuzzing regression (fuzz_api): particles spread over 1e37 m saturate two derived scalars — the mollified
@@ -321,10 +326,5 @@ TEST(HardFailure, SaturatedScalarsKeepTheSnapshotRestorable) {
     ASSERT_TRUE(sim->AddBody(b).ok());
     const StepStatus r = sim->Step(1.0f / 30);
     ASSERT_TRUE(r.ok()) << r.status.message;
-    std::vector<std::uint8_t> snap;
-    ASSERT_TRUE(sim->SaveSnapshot(&snap).ok());
-    const std::uint64_t hash = sim->StateHash();
-    const Status restored = sim->RestoreSnapshot(snap.data(), snap.size());
-    ASSERT_TRUE(restored.ok()) << restored.message;
-    EXPECT_EQ(sim->StateHash(), hash);
+    ExpectSnapshotRoundTrip(*sim);
 }
