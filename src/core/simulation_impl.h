@@ -45,6 +45,8 @@ struct VelocityContext {
     float coreLength = 0.0f;           ///< Mollified core radius L*h this step (0 when mollify is off).
     detail::SourceSet sources;
     detail::SourceSet picSources;      ///< One temporary source per grid node (regrid pic).
+    detail::Vec3Array picAlpha, picNodeAlpha;  ///< Scratch of the PIC splat.
+    detail::SlabBins splatBins;                ///< Scratch of the PIC splat.
     detail::Vec3Array nodePositions;
     detail::Vec3Array nodeVelocity;    ///< Valid when hasNodeVelocity.
     bool hasNodeVelocity = false;

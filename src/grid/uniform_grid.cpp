@@ -20,18 +20,17 @@ int NextPow2(double x) {
 
 // Robust allowed range along one axis: the box spanned by the 1 % and 99 % quantiles, widened by 4x its
 // width on both sides; everything for fewer than 64 values. A stray particle 1e6 units away is outside.
-void AllowedRange(std::vector<float>& scratch, float* allowLo, float* allowHi) {
-    const std::size_t n = scratch.size();
+void AllowedRange(float* scratch, std::size_t n, float* allowLo, float* allowHi) {
     if (n < 64) {
         *allowLo = -std::numeric_limits<float>::infinity();
         *allowHi = std::numeric_limits<float>::infinity();
         return;
     }
     const std::size_t i0 = n / 100, i1 = n - 1 - n / 100;
-    std::nth_element(scratch.begin(), scratch.begin() + i0, scratch.end());
+    std::nth_element(scratch, scratch + i0, scratch + n);
     const float q0 = scratch[i0];
     // Everything after i0 is >= q0 now: the upper quantile is in that part.
-    std::nth_element(scratch.begin() + i0 + 1, scratch.begin() + i1, scratch.end());
+    std::nth_element(scratch + i0 + 1, scratch + i1, scratch + n);
     const float q1 = scratch[i1];
     const float w = std::max(q1 - q0, 1e-6f * (std::fabs(q0) + std::fabs(q1)) + 1e-30f);
     *allowLo = q0 - 4.0f * w;
@@ -104,12 +103,13 @@ UniformGrid FitGrid(const Vec3Array& points, const Vec3Array* extra, std::size_t
     auto axisRange = [&](int a) {
         const std::vector<float>* axis[2] = {a == 0 ? &points.x : a == 1 ? &points.y : &points.z,
                                              extra ? (a == 0 ? &extra->x : a == 1 ? &extra->y : &extra->z) : nullptr};
-        std::vector<float> scratch;
-        scratch.reserve((n + stride - 1) / stride);
-        // Every stride-th point of the concatenation points ++ extra.
+        // Every stride-th point of the concatenation points ++ extra: at most kQuantileSample, on the stack
+        // (no allocation in a step).
+        float scratch[kQuantileSample];
+        std::size_t m = 0;
         for (std::size_t i = 0; i < n; i += stride)
-            scratch.push_back(i < points.size() ? (*axis[0])[i] : (*axis[1])[i - points.size()]);
-        AllowedRange(scratch, &allowLo[a], &allowHi[a]);
+            scratch[m++] = i < points.size() ? (*axis[0])[i] : (*axis[1])[i - points.size()];
+        AllowedRange(scratch, m, &allowLo[a], &allowHi[a]);
     };
     if (n >= 4 * kQuantileSample)
         tbb::parallel_invoke([&] { axisRange(0); }, [&] { axisRange(1); }, [&] { axisRange(2); });
@@ -245,43 +245,36 @@ void SplatScalar(const UniformGrid& g, const Vec3Array& pos, const std::vector<f
     }
 }
 
-void SplatVec3(const UniformGrid& g, const Vec3Array& pos, const Vec3Array& values, Vec3Array* field) {
-    field->resize(g.NodeCount());
+void SlabBins::Build(const UniformGrid& g, const Vec3Array& pos) {
     const std::size_t np = pos.size();
-    // Bin particles by the z-cell of their stencil (stable counting sort keeps particle order).
     const int slabs = std::max(1, g.nodes[2] - 1);
-    std::vector<std::uint32_t> start(slabs + 1, 0), order(np);
-    std::vector<int> slabOf(np);
+    start.assign(std::size_t(slabs) + 1, 0);
+    order.resize(np);
+    slabOf.resize(np);
     for (std::size_t p = 0; p < np; ++p) {
         int k = 0;
         if (!g.Collapsed(2)) k = std::clamp(int(std::floor((pos.z[p] - g.min.z) / g.cell[2])), 0, slabs - 1);
         slabOf[p] = k;
-        ++start[k + 1];
+        ++start[std::size_t(k) + 1];
     }
-    for (int s = 0; s < slabs; ++s) start[s + 1] += start[s];
-    {
-        std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-        for (std::size_t p = 0; p < np; ++p) order[fill[slabOf[p]]++] = std::uint32_t(p);
-    }
-    // Slab s writes node layers s and s+1: even slabs never overlap each other, nor do odd slabs.
-    for (int phase = 0; phase < 2; ++phase) {
-        const std::size_t count = std::size_t((slabs - phase + 1) / 2);
-        ParallelChunks(count, 1, [&](std::size_t b, std::size_t e) {
-            for (std::size_t t = b; t < e; ++t) {
-                const int s = int(2 * t) + phase;
-                for (std::uint32_t o = start[s]; o < start[s + 1]; ++o) {
-                    const std::uint32_t p = order[o];
-                    const Stencil st = g.StencilAt(pos.get(p));
-                    for (int c = 0; c < 8; ++c) {
-                        const float w = st.weight[c];
-                        field->x[st.index[c]] += w * values.x[p];
-                        field->y[st.index[c]] += w * values.y[p];
-                        field->z[st.index[c]] += w * values.z[p];
-                    }
-                }
-            }
-        });
-    }
+    for (int s = 0; s < slabs; ++s) start[std::size_t(s) + 1] += start[std::size_t(s)];
+    fill.assign(start.begin(), start.end() - 1);
+    for (std::size_t p = 0; p < np; ++p) order[fill[std::size_t(slabOf[p])]++] = std::uint32_t(p);
+}
+
+void SplatVec3(const UniformGrid& g, const Vec3Array& pos, const Vec3Array& values, Vec3Array* field,
+               SlabBins* bins) {
+    field->resize(g.NodeCount());
+    bins->Build(g, pos);
+    bins->ForEachPhased([&](std::uint32_t p) {
+        const Stencil st = g.StencilAt(pos.get(p));
+        for (int c = 0; c < 8; ++c) {
+            const float w = st.weight[c];
+            field->x[st.index[c]] += w * values.x[p];
+            field->y[st.index[c]] += w * values.y[p];
+            field->z[st.index[c]] += w * values.z[p];
+        }
+    });
 }
 
 }  // namespace vorton::detail

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/arrays.h"
+#include "core/parallel.h"
 #include "vorton/math.h"
 
 namespace vorton::detail {
@@ -138,8 +139,31 @@ void InterpolateJacobian(const UniformGrid& g, const std::vector<float> (&jac)[9
 /// (point order). Use SplatParallel for large counts.
 void SplatScalar(const UniformGrid& g, const Vec3Array& pos, const std::vector<float>& values,
                  std::vector<float>* field);
-/// Deterministic parallel splat of 3-vectors: points are binned by z-slab and the slabs are processed in
-/// even/odd phases so that no two tasks write the same node (SPEC §5 technique).
-void SplatVec3(const UniformGrid& g, const Vec3Array& pos, const Vec3Array& values, Vec3Array* field);
+/// Points binned by the z-slab of their trilinear stencil, for the deterministic parallel scatters (SPEC §5
+/// technique): slab s writes node layers s and s + 1, so the even slabs can run in parallel, then the odd
+/// ones, and no two tasks write one node. A stable counting sort (point order is kept within a slab); the
+/// buffers persist across calls, so a warm step allocates nothing.
+struct SlabBins {
+    std::vector<std::uint32_t> start, order, fill;  ///< Points of slab s: order[start[s] .. start[s + 1]).
+    std::vector<int> slabOf;
+    void Build(const UniformGrid& g, const Vec3Array& pos);
+    /// body(p) for every point p, slab by slab in even/odd phases (parallel over the slabs of a phase).
+    template <class Body>
+    void ForEachPhased(const Body& body) const {
+        const int slabs = int(start.size()) - 1;
+        for (int phase = 0; phase < 2; ++phase) {
+            const std::size_t count = std::size_t((slabs - phase + 1) / 2);
+            ParallelChunks(count, 1, [&](std::size_t b, std::size_t e) {
+                for (std::size_t t = b; t < e; ++t) {
+                    const std::size_t slab = 2 * t + std::size_t(phase);
+                    for (std::uint32_t o = start[slab]; o < start[slab + 1]; ++o) body(order[o]);
+                }
+            });
+        }
+    }
+};
+/// Deterministic parallel splat of 3-vectors (accumulates into field, sized here) over SlabBins.
+void SplatVec3(const UniformGrid& g, const Vec3Array& pos, const Vec3Array& values, Vec3Array* field,
+               SlabBins* bins);
 
 }  // namespace vorton::detail

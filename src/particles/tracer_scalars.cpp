@@ -32,43 +32,16 @@ enum Channel { kVolume = 0, kTemperature, kFuel, kFlame, kSmoke };
 // Splats `channels` per-vorton value arrays into the node arrays (zeroed here).
 void SplatChannels(TracerScalarGrid& g, const Vec3Array& pos, int channels) {
     const UniformGrid& grid = g.grid;
-    const std::size_t np = pos.size();
     for (int c = 0; c < channels; ++c) g.node[c].assign(grid.NodeCount(), 0.0f);
-    // Stable counting sort by the z-cell of each stencil (same arithmetic as UniformGrid::StencilAt).
-    const int slabs = std::max(1, grid.nodes[2] - 1);
-    g.slabStart.assign(std::size_t(slabs) + 1, 0);
-    g.order.resize(np);
-    g.slabOf.resize(np);
-    for (std::size_t p = 0; p < np; ++p) {
-        int k = 0;
-        if (!grid.Collapsed(2))
-            k = std::clamp(int(std::floor((pos.z[p] - grid.min.z) / grid.cell[2])), 0, slabs - 1);
-        g.slabOf[p] = k;
-        ++g.slabStart[std::size_t(k) + 1];
-    }
-    for (int s = 0; s < slabs; ++s) g.slabStart[std::size_t(s) + 1] += g.slabStart[std::size_t(s)];
-    {
-        std::vector<std::uint32_t> fill(g.slabStart.begin(), g.slabStart.end() - 1);
-        for (std::size_t p = 0; p < np; ++p) g.order[fill[std::size_t(g.slabOf[p])]++] = std::uint32_t(p);
-    }
-    // Slab s writes node layers s and s+1: the even slabs never share a layer, nor do the odd ones.
-    for (int phase = 0; phase < 2; ++phase) {
-        const std::size_t count = std::size_t((slabs - phase + 1) / 2);
-        ParallelChunks(count, 1, [&](std::size_t b, std::size_t e) {
-            for (std::size_t t = b; t < e; ++t) {
-                const std::size_t s = 2 * t + std::size_t(phase);
-                for (std::uint32_t o = g.slabStart[s]; o < g.slabStart[s + 1]; ++o) {
-                    const std::uint32_t p = g.order[o];
-                    if (g.values[kVolume][p] == 0.0f) continue;  // outlier outside the grid
-                    const Stencil st = grid.StencilAt(pos.get(p));
-                    for (int c = 0; c < channels; ++c) {
-                        const float v = g.values[c][p];
-                        for (int q = 0; q < 8; ++q) g.node[c][st.index[q]] += st.weight[q] * v;
-                    }
-                }
-            }
-        });
-    }
+    g.bins.Build(grid, pos);
+    g.bins.ForEachPhased([&](std::uint32_t p) {
+        if (g.values[kVolume][p] == 0.0f) return;  // outlier outside the grid
+        const Stencil st = grid.StencilAt(pos.get(p));
+        for (int c = 0; c < channels; ++c) {
+            const float v = g.values[c][p];
+            for (int q = 0; q < 8; ++q) g.node[c][st.index[q]] += st.weight[q] * v;
+        }
+    });
 }
 
 }  // namespace

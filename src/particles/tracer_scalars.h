@@ -20,8 +20,7 @@ struct TracerScalarGrid {
     std::vector<float> node[kMaxChannels];
     std::vector<float> values[kMaxChannels];  ///< Per-vorton splat values (V * scalar).
     PackedField packed;                       ///< Normalised node values of channels 1..4, packed per node.
-    std::vector<std::uint32_t> slabStart, order;
-    std::vector<int> slabOf;
+    SlabBins bins;  ///< The vortons by z-slab for the even/odd splat.
 };
 
 /// True when the settings enable any tracer scalar channel.

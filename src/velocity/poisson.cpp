@@ -170,6 +170,7 @@ public:
     Multigrid mg;
     FreeSpacePotential boundary;
     Vec3Array alpha, nodeAlpha;
+    SlabBins splatBins;
     std::vector<std::size_t> boundaryIndex;  ///< Nodes on a face of a non-collapsed axis, in tiles.
     std::vector<std::uint32_t> tileStart;    ///< Tile t = boundaryIndex[tileStart[t] .. tileStart[t+1]).
     std::vector<std::uint8_t> taken;         ///< Scratch of the tiling: node already in a tile.
@@ -224,7 +225,7 @@ PoissonReport PoissonVelocity(PoissonSolver& solver, const Vec3Array& pos, const
         }
     });
     solver.nodeAlpha.assign(count, 0.0f);
-    SplatVec3(g, pos, solver.alpha, &solver.nodeAlpha);
+    SplatVec3(g, pos, solver.alpha, &solver.nodeAlpha, &solver.splatBins);
     int active = 0;
     const double measure = g.CellMeasure(&active);
     const double invMeasure = measure > 0 ? 1.0 / measure : 0.0;

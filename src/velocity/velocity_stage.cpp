@@ -24,15 +24,15 @@ bool IsGridMethod(VelocityMethod m) {
 // node, so that sources and samples coincide and self-influence vanishes.
 void BuildPicSources(const Simulation::Impl& sim, const Vec3Array& vpos, VelocityContext& vc) {
     const UniformGrid& g = vc.grid;
-    Vec3Array alpha;
+    Vec3Array& alpha = vc.picAlpha;
     alpha.resize(vpos.size());
     for (std::size_t i = 0; i < vpos.size(); ++i) {
         const float r = sim.radius[i];
         alpha.set(i, sim.vort.get(i) * (4.18879020478639f * r * r * r));
     }
-    Vec3Array nodeAlpha;
+    Vec3Array& nodeAlpha = vc.picNodeAlpha;
     nodeAlpha.assign(g.NodeCount(), 0.0f);
-    SplatVec3(g, vpos, alpha, &nodeAlpha);
+    SplatVec3(g, vpos, alpha, &nodeAlpha, &vc.splatBins);
     int k = 0;
     const double measure = g.CellMeasure(&k);
     const float nodeRadius = k ? float(std::cbrt(3.0 * std::pow(measure, 3.0 / k) / (4.0 * 3.14159265358979))) : 0.0f;

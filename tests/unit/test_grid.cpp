@@ -103,7 +103,8 @@ TEST(Grid, SplattingConservesTotals) {
     }
     field.assign(g.NodeCount(), 0.0f);
     tbb::task_arena arena(4);
-    arena.execute([&] { SplatVec3(g, p, values, &field); });
+    SlabBins bins;
+    arena.execute([&] { SplatVec3(g, p, values, &field, &bins); });
     SplatScalar(g, p, scalar, &sfield);
     double sum[3] = {0, 0, 0}, ssum = 0;
     for (std::size_t n = 0; n < g.NodeCount(); ++n) {
@@ -127,7 +128,8 @@ TEST(Grid, ParallelSplatIsDeterministic) {
         Vec3Array f;
         f.assign(g.NodeCount(), 0.0f);
         tbb::task_arena arena(threads);
-        arena.execute([&] { SplatVec3(g, p, values, &f); });
+        SlabBins bins;
+        arena.execute([&] { SplatVec3(g, p, values, &f, &bins); });
         if (threads == 1) {
             ref = f;
             continue;
