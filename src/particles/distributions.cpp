@@ -256,18 +256,33 @@ Status MakeTracerBox(Vec3 mn, Vec3 mx, int count, std::vector<Vec3>* out) {
     if (!(count >= 0 && count <= 100000000)) return Bad("box.count", count, "must be in [0, 1e8]");
     if (count == 0) return {};
     const Vec3 ext = mx - mn;
-    double vol = 1;
-    int active = 0;
-    for (int a = 0; a < 3; ++a)
-        if (ext[a] > 0) {
-            vol *= ext[a];
-            ++active;
-        }
-    int n[3] = {1, 1, 1};
-    if (active) {
-        const double hs = std::pow(vol / count, 1.0 / active);
-        for (int a = 0; a < 3; ++a) n[a] = ext[a] > 0 ? std::max(1, int(std::lround(ext[a] / hs))) : 1;
+    // Lattice spacing hs = (volume / count)^(1/k) over the k axes that hold at least one spacing; an axis
+    // thinner than that gets one layer and leaves the spacing to the others, so the lattice has about
+    // `count` points whatever the aspect ratio. (Dividing by a spacing taken over all axes, a box 1e18 long
+    // and 1 wide asked ~1e12 points along its length for a count of 200: found by fuzzing.)
+    bool spaced[3] = {ext.x > 0, ext.y > 0, ext.z > 0};
+    double hs = 0;
+    for (;;) {  // at most three passes: each removes an axis, and a single axis always holds a spacing
+        double vol = 1;
+        int k = 0;
+        for (int a = 0; a < 3; ++a)
+            if (spaced[a]) {
+                vol *= ext[a];
+                ++k;
+            }
+        if (k == 0) break;
+        hs = std::pow(vol / count, 1.0 / k);
+        bool thin = false;
+        for (int a = 0; a < 3; ++a)
+            if (spaced[a] && double(ext[a]) < hs) {
+                spaced[a] = false;
+                thin = true;
+            }
+        if (!thin) break;
     }
+    int n[3] = {1, 1, 1};
+    for (int a = 0; a < 3; ++a)
+        if (spaced[a]) n[a] = int(std::clamp(std::lround(double(ext[a]) / hs), 1L, long(count)));
     for (int k = 0; k < n[2]; ++k)
         for (int j = 0; j < n[1]; ++j)
             for (int i = 0; i < n[0]; ++i)

@@ -269,3 +269,31 @@ TEST(Scenes, CliRunsAnEmitterScene) {
     EXPECT_NE(rows[2].find("\"capacity_reached\":true"), std::string::npos) << rows[2];   // 10 wanted, 5 fit
     EXPECT_NE(rows[2].find("\"tracers\":25,"), std::string::npos) << rows[2];
 }
+
+// Fuzzing regression (fuzz_scene): a tracer box 6.7e17 m long and ~1 m thin asked the lattice for ~1e12
+// points along its length (15 GB and minutes for count = 200). The spacing now comes from the axes that hold
+// one: the lattice has about `count` points for any aspect ratio. Bounds: rounding each axis count to the
+// nearest integer gives at most 1.5^3 = 3.4x and at least count / 3.4 points; a cube is within 30 %.
+TEST(Scenes, TracerBoxLatticeHasAboutCountPointsForAnyAspectRatio) {
+    struct Case {
+        Vec3 mn, mx;
+        int count;
+    };
+    const Case cases[] = {{{-6.7e17f, -1.5f, -0.4f}, {1.5f, 1.5f, 0.4f}, 200},
+                          {{0, 0, 0}, {1e6f, 1e-3f, 1e-3f}, 1000},
+                          {{0, 0, 0}, {10, 10, 1e-4f}, 5000},
+                          {{-1, -1, -1}, {1, 1, 1}, 8000},
+                          {{0, 0, 0}, {1, 0, 0}, 50}};
+    for (const Case& c : cases) {
+        std::vector<Vec3> t;
+        ASSERT_TRUE(MakeTracerBox(c.mn, c.mx, c.count, &t).ok());
+        SCOPED_TRACE(c.count);
+        EXPECT_GE(double(t.size()), c.count / 3.4);
+        EXPECT_LE(double(t.size()), c.count * 3.4);
+        for (const Vec3& p : t)
+            for (int a = 0; a < 3; ++a) ASSERT_TRUE(p[a] >= c.mn[a] && p[a] <= c.mx[a]);
+    }
+    std::vector<Vec3> cube;
+    ASSERT_TRUE(MakeTracerBox({-1, -1, -1}, {1, 1, 1}, 8000, &cube).ok());
+    EXPECT_NEAR(double(cube.size()), 8000.0, 0.3 * 8000.0);
+}
