@@ -7,7 +7,6 @@
 #include <cstdint>
 #include <vector>
 
-#include <oneapi/tbb/enumerable_thread_specific.h>
 
 #include "velocity/treecode.h"
 
@@ -94,7 +93,12 @@ public:
     // Query scratch (TreeVelocity is not reentrant on one tree).
     mutable std::vector<std::uint64_t> tkey, tkeyTmp;
     mutable std::vector<std::uint32_t> tidx, tidxTmp, thist, blockStart;
-    mutable tbb::enumerable_thread_specific<TreeScratch> scratch;
+    /// One scratch per slot of the calling arena (this_task_arena::current_thread_index), created and
+    /// reserved serially before the walk to the largest list any block needed so far: a warm query allocates
+    /// nothing whichever thread happens to take the block that needs the most (the high-water mark is a
+    /// property of the data, not of the schedule).
+    mutable std::vector<TreeScratch> scratch;
+    mutable std::size_t reserveMono = 0, reserveDip = 0, reserveStack = 0;
     mutable TreeStats stats;
 
     void Build(const SourceSet& src, const UniformGrid& grid, LeafMode mode);

@@ -21,6 +21,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
+
+#include <oneapi/tbb/task_arena.h>
 
 #include "core/parallel.h"
 #include "velocity/kernel.h"
@@ -196,10 +199,20 @@ void TreeCode::Query(float theta, const Vec3Array& targets, Vec3Array* u) const 
     const std::size_t blocks = blockStart.size() - 1;
     const float theta2 = theta * theta;
     const bool original = leaf == LeafMode::Original || theta <= 0.0f;
-    for (TreeScratch& s : scratch) s.statMono = s.statDip = s.statOrig = 0;
+    const std::size_t slots = std::size_t(std::max(tbb::this_task_arena::max_concurrency(), 1));
+    if (scratch.size() < slots) scratch.resize(slots);
+    for (TreeScratch& s : scratch) {
+        s.statMono = s.statDip = s.statOrig = 0;
+        s.mono.reserve(reserveMono);
+        s.dip.reserve(reserveDip);
+        s.stack.reserve(reserveStack);
+    }
     // 3. Walk and sum, parallel over fixed chunks of blocks; each block writes only its own targets.
     ParallelChunks(blocks, 4, [&](std::size_t b, std::size_t e) {
-        TreeScratch& s = scratch.local();
+        // A thread that has never joined an arena (index -1) runs a single chunk inline, alone.
+        const std::size_t slot = std::size_t(std::max(tbb::this_task_arena::current_thread_index(), 0));
+        if (slot >= scratch.size()) throw std::logic_error("TreeCode::Query: arena slot beyond max_concurrency");
+        TreeScratch& s = scratch[slot];
         alignas(64) float px[kBlock], py[kBlock], pz[kBlock], ox[kBlock], oy[kBlock], oz[kBlock];
         for (std::size_t blk = b; blk < e; ++blk) {
             const std::size_t t0 = blockStart[blk], cnt = blockStart[blk + 1] - t0;
@@ -222,6 +235,9 @@ void TreeCode::Query(float theta, const Vec3Array& targets, Vec3Array* u) const 
     });
     stats.blocks = blocks;
     for (const TreeScratch& s : scratch) {
+        reserveMono = std::max(reserveMono, s.mono.capacity());
+        reserveDip = std::max(reserveDip, s.dip.capacity());
+        reserveStack = std::max(reserveStack, s.stack.capacity());
         stats.monopoles += s.statMono;
         stats.dipoles += s.statDip;
         stats.originals += s.statOrig;
