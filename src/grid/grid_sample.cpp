@@ -60,10 +60,11 @@ inline __attribute__((always_inline)) void StencilAxis16(const float* __restrict
 // 8 corners in Stencil order (c = di + 2 dj + 4 dk) from 0, exactly as Interpolate does: corner weights
 // across the lanes (vectorised), then per lane one 16-byte load per corner, the channels side by side.
 // Returns the inside flags in `in`.
+template <class Emit>
 inline __attribute__((always_inline)) void SampleCore16(const GridConstants& k, const float* __restrict field,
                                                         const float* __restrict px, const float* __restrict py,
-                                                        const float* __restrict pz, float (*__restrict r)[kLanes],
-                                                        int* __restrict in) {
+                                                        const float* __restrict pz, int* __restrict in,
+                                                        const Emit& emit) {
     alignas(64) float f[3][kLanes];
     alignas(64) int base[kLanes];
     for (int l = 0; l < kLanes; ++l) {
@@ -96,7 +97,7 @@ inline __attribute__((always_inline)) void SampleCore16(const GridConstants& k, 
             std::memcpy(&v, node + off[c], sizeof v);
             acc += w[c][l] * v;
         }
-        for (int ch = 0; ch < 4; ++ch) r[ch][l] = acc[ch];
+        emit(l, acc);
     }
 }
 
@@ -107,20 +108,26 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) unsigned SampleBloc
     const GridConstants& k, const float* __restrict field, const float* __restrict px, const float* __restrict py,
     const float* __restrict pz, int count, float* __restrict ox, float* __restrict oy, float* __restrict oz,
     std::uint8_t* __restrict outside) {
-    alignas(64) float r[4][kLanes];
     alignas(64) int in[kLanes];
-    SampleCore16(k, field, px, py, pz, r, in);
-    unsigned outs = 0, bad = 0;
+    typedef std::uint32_t U4 __attribute__((vector_size(16)));
+    U4 badLanes = {0, 0, 0, 0};
+    // Each lane's velocity is stored straight from its register, and its finiteness tested there as a
+    // vector (no staging array read back as vectors, which store-to-load forwarding cannot serve).
+    SampleCore16(k, field, px, py, pz, in, [&](int l, V4 acc) {
+        if (l >= count || !in[l]) return;
+        U4 bits;
+        std::memcpy(&bits, &acc, sizeof bits);
+        badLanes |= (U4)((bits & 0x7f800000u) == 0x7f800000u);
+        ox[l] = acc[0];
+        oy[l] = acc[1];
+        oz[l] = acc[2];
+    });
+    unsigned outs = 0;
     for (int l = 0; l < count; ++l) {
         outside[l] = std::uint8_t(!in[l]);
         outs += unsigned(!in[l]);
-        if (in[l]) {
-            ox[l] = r[0][l];
-            oy[l] = r[1][l];
-            oz[l] = r[2][l];
-            bad |= NonFiniteBit(r[0][l]) | NonFiniteBit(r[1][l]) | NonFiniteBit(r[2][l]);
-        }
     }
+    const unsigned bad = (badLanes[0] | badLanes[1] | badLanes[2]) != 0;  // lane 3 is the packed 0
     return outs | bad << 8;
 }
 
@@ -132,7 +139,9 @@ inline __attribute__((always_inline)) std::uint32_t ScalarBlock16(
     const float* __restrict pz, int count, float* const* out, float offset0) {
     alignas(64) float r[4][kLanes];
     alignas(64) int in[kLanes];
-    SampleCore16(k, field, px, py, pz, r, in);
+    SampleCore16(k, field, px, py, pz, in, [&r](int l, V4 acc) {
+        for (int ch = 0; ch < 4; ++ch) r[ch][l] = acc[ch];
+    });
     std::uint32_t bad = 0;
     for (int c = 0; c < C; ++c) {
         float* __restrict o = out[c];
