@@ -194,46 +194,78 @@ StepStatus Simulation::Step(float dt) {
         s.arena->execute([&] {
             const Settings& set = s.settings;
             int sub = 0, subs = 1;
+            float h = dt;  // the (sub-)step
             auto stage = [&](const char* name, unsigned groups) {
                 if (result.ok()) result.status = CheckFinite(s, groups & ~s.verifiedFinite, name, sub, subs);
                 s.verifiedFinite = 0;
                 return result.ok();
             };
             // 3-5. Physics stages in pipeline order (src/physics). A disabled stage is skipped entirely: no
-            // time, no buffers (pay for what you use).
+            // time, no buffers (pay for what you use). They read and write vortons only; their finiteness
+            // checks go to vortonStatus (they may run alongside the tracers' work, below).
+            Status vortonStatus;
             auto physics = [&](bool enabled, int phase, const char* name, auto&& run) {
                 if (!enabled) return true;
                 detail::PhaseTimer timer;
                 run();
                 s.times.ms[phase] += timer.Lap();
-                return stage(name, detail::kCheckStrength);
+                vortonStatus = CheckFinite(s, detail::kCheckStrength, name, sub, subs);
+                return vortonStatus.ok();
             };
-            // 1-2. Grid, mollification and velocity from vorticity at vortons, nodes and tracers.
-            detail::EvaluateVelocity(s, s.pos, &s.tracerPos, &s.vel, &s.tracerVel);
-            if (!stage("velocity", detail::kCheckMotion | detail::kCheckTracerVel)) return;
+            auto vortonStages = [&] {
+                const bool pse = set.viscosity > 0.0f;
+                physics(set.stretching, kPhaseStretching, "stretching", [&] { detail::Stretch(s, h); }) &&
+                    physics(set.buoyancy && set.buoyancyGain != 0.0f, kPhaseBaroclinic, "baroclinic",
+                            [&] { detail::Baroclinic(s, h); }) &&
+                    physics(set.combustion, kPhaseCombustion, "combustion", [&] { detail::Combust(s, h); }) &&
+                    physics(pse, kPhasePse, "pse", [&] { detail::DiffuseVorticity(s, h); }) &&
+                    physics(set.heat && set.diffusivity > 0.0f, kPhaseHeat, "heat", [&] { detail::DiffuseHeat(s, h, pse); });
+            };
+            // With Euler steps the tracers' whole share of a (sub-)step, sampling the node velocity and
+            // moving, needs nothing the vorton stages compute: it runs alongside them (the vorton stages are
+            // short loops over few vortons that leave a thread idle, the tracer passes are long), and the
+            // results are checked afterwards in pipeline order. The bits are those of the serial order.
+            const bool overlap = set.integrator == Integrator::Euler && s.tracerPos.size() > 0;
+            const unsigned velocityChecks = detail::kCheckMotion | (overlap ? 0u : unsigned(detail::kCheckTracerVel));
+            // 1-2. Grid, mollification and velocity from vorticity at vortons, nodes (and tracers).
+            detail::EvaluateVelocity(s, s.pos, &s.tracerPos, &s.vel, &s.tracerVel, overlap);
+            if (!stage("velocity", velocityChecks)) return;
             // Adaptive sub-stepping (core/substeps.h): stages 1-7 run subs times with dt / subs; the first
             // sub-step reuses the evaluation above. Jerk, emission and tracer scalars run once per step with dt.
             if (set.adaptiveSubsteps) subs = detail::EstimateSubsteps(s, dt).substeps;
             result.substeps = subs;
-            const float h = subs == 1 ? dt : dt / float(subs);
+            h = subs == 1 ? dt : dt / float(subs);
             std::vector<BodyImpulse> impulses;  // summed over sub-steps (only when split)
             if (subs > 1) impulses.resize(s.bodies.size());
             for (sub = 0; sub < subs; ++sub) {
                 if (sub > 0) {
-                    detail::EvaluateVelocity(s, s.pos, &s.tracerPos, &s.vel, &s.tracerVel);
-                    if (!stage("velocity", detail::kCheckMotion | detail::kCheckTracerVel)) return;
+                    detail::EvaluateVelocity(s, s.pos, &s.tracerPos, &s.vel, &s.tracerVel, overlap);
+                    if (!stage("velocity", velocityChecks)) return;
                 }
-                if (!physics(set.stretching, kPhaseStretching, "stretching", [&] { detail::Stretch(s, h); })) return;
-                if (!physics(set.buoyancy && set.buoyancyGain != 0.0f, kPhaseBaroclinic, "baroclinic",
-                             [&] { detail::Baroclinic(s, h); }))
-                    return;
-                if (!physics(set.combustion, kPhaseCombustion, "combustion", [&] { detail::Combust(s, h); })) return;
-                const bool pse = set.viscosity > 0.0f;
-                if (!physics(pse, kPhasePse, "pse", [&] { detail::DiffuseVorticity(s, h); })) return;
-                if (!physics(set.heat && set.diffusivity > 0.0f, kPhaseHeat, "heat", [&] { detail::DiffuseHeat(s, h, pse); }))
-                    return;
-                // 6. Advection of vortons and tracers.
-                detail::Advect(s, h);
+                if (overlap) {
+                    // 3-5 || tracers' 5-6: sample the node velocity at the tracers, then move them.
+                    bool velOk = true, posOk = false;
+                    double ms[2] = {0.0, 0.0};
+                    tbb::parallel_invoke(
+                        [&] {
+                            velOk = detail::SampleTracerVelocity(s, s.tracerPos, &s.tracerVel, &ms[0]);
+                            if (velOk) posOk = detail::AdvectTracers(s, h, &ms[1]);
+                        },
+                        vortonStages);
+                    s.times.ms[kPhaseVelocity] += ms[0];
+                    s.times.ms[kPhaseAdvectTracers] += ms[1];
+                    s.verifiedFinite = velOk ? unsigned(detail::kCheckTracerVel) : 0u;
+                    if (!stage("velocity", detail::kCheckTracerVel)) return;
+                    if (!(result.status = vortonStatus).ok()) return;
+                    // 6. Advection of the vortons (the tracers moved above).
+                    detail::AdvectVortons(s, h);
+                    s.verifiedFinite = posOk ? unsigned(detail::kCheckTracerPos) : 0u;
+                } else {
+                    vortonStages();
+                    if (!(result.status = vortonStatus).ok()) return;
+                    // 6. Advection of vortons and tracers.
+                    detail::Advect(s, h);
+                }
                 if (!stage("advection", detail::kCheckMotion | detail::kCheckTracerPos)) return;
                 // 7. Fluid-body interaction, then body update (src/bodies; timed as kPhaseBodies inside).
                 if (s.bodies.empty()) continue;

@@ -92,13 +92,22 @@ void Advect(Simulation::Impl& sim, float dt) {
         Axpy(sim.tracerPos, sim.tracerVel, 0.5f * dt, &sim.midTracerPos);
         EvaluateVelocity(sim, sim.midPos, &sim.midTracerPos, &sim.vel, &sim.tracerVel);
     }
+    AdvectVortons(sim, dt);
+    sim.verifiedFinite = AdvectTracers(sim, dt, &sim.times.ms[kPhaseAdvectTracers]) ? unsigned(kCheckTracerPos) : 0u;
+}
+
+void AdvectVortons(Simulation::Impl& sim, float dt) {
     PhaseTimer timer;
     Axpy(sim.pos, sim.vel, dt, &sim.pos);
     sim.times.ms[kPhaseAdvectVortons] += timer.Lap();
+}
+
+bool AdvectTracers(Simulation::Impl& sim, float dt, double* ms) {
+    PhaseTimer timer;
     const bool finite = Axpy(sim.tracerPos, sim.tracerVel, dt, &sim.tracerPos, sim.tracerBox.box);
-    sim.times.ms[kPhaseAdvectTracers] += timer.Lap();
-    sim.verifiedFinite = finite ? unsigned(kCheckTracerPos) : 0u;
     sim.tracerBox.valid = finite && sim.tracerPos.size() > 0;
+    *ms += timer.Lap();
+    return finite;
 }
 
 }  // namespace vorton::detail

@@ -11,6 +11,12 @@ namespace vorton::detail {
 /// evaluation (EvaluateVelocity at the start of the step) and this call.
 void Advect(Simulation::Impl& sim, float dt);
 
+/// The two halves of Euler advection: vortons, and tracers with their bounding box (for the next grid
+/// fit); AdvectTracers returns true when every position written is finite and adds its time to *ms.
+/// Simulation::Step runs the tracers' half alongside the vorton stages.
+void AdvectVortons(Simulation::Impl& sim, float dt);
+bool AdvectTracers(Simulation::Impl& sim, float dt, double* ms);
+
 /// out = x + u * s over all items (parallel, fixed chunks); true when every value written is finite. With
 /// `box`, also the bounding box of the values written (lo xyz, hi xyz).
 bool Axpy(const Vec3Array& x, const Vec3Array& u, float s, Vec3Array* out, float* box = nullptr);

@@ -94,8 +94,15 @@ void AddAmbient(Vec3 w, Vec3Array* u) {
 
 }  // namespace
 
+bool SampleTracerVelocity(Simulation::Impl& sim, const Vec3Array& tpos, Vec3Array* ut, double* ms) {
+    PhaseTimer timer;
+    const bool finite = SampleParticles(sim, tpos, ut);
+    *ms += timer.Lap();
+    return finite;
+}
+
 void EvaluateVelocity(Simulation::Impl& sim, const Vec3Array& vpos, const Vec3Array* tpos, Vec3Array* uv,
-                      Vec3Array* ut) {
+                      Vec3Array* ut, bool deferTracers) {
     const Settings& s = sim.settings;
     VelocityContext& vc = sim.velocity;
     PhaseTimer timer;
@@ -159,14 +166,15 @@ void EvaluateVelocity(Simulation::Impl& sim, const Vec3Array& vpos, const Vec3Ar
         EvaluateAt(sim, vc.sources, tree, vpos, uv);
         AddAmbient(s.ambientVelocity, uv);
     }
+    sim.times.ms[kPhaseVelocity] += timer.Lap();
     // 5. Tracers always sample the grid (outside it: direct). Their finiteness is checked here, in the pass.
     sim.verifiedFinite = 0;
     if (haveTracers && ut) {
-        if (SampleParticles(sim, *tpos, ut)) sim.verifiedFinite = kCheckTracerVel;
+        if (!deferTracers && SampleTracerVelocity(sim, *tpos, ut, &sim.times.ms[kPhaseVelocity]))
+            sim.verifiedFinite = kCheckTracerVel;
     } else if (ut) {
         ut->resize(0);
     }
-    sim.times.ms[kPhaseVelocity] += timer.Lap();
 }
 
 }  // namespace vorton::detail
