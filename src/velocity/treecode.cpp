@@ -63,7 +63,9 @@ std::uint64_t LeafGeometry::Key(float px, float py, float pz) const {
         // Within half a cell outside the grid: clamped into the boundary cell (cell boxes come from the
         // sources themselves, so this only loosens nothing); further out, or NaN: an outlier.
         if (!(t >= -0.5f && t <= float(cells[a]) + 0.5f)) return kOutsideKey;
-        const int i = std::clamp(int(std::floor(t)), 0, cells[a] - 1);
+        // floor(t) without the libm call (t is finite and small here): truncate, then step down below 0.
+        const int ti = int(t);
+        const int i = std::clamp(ti - int(float(ti) > t), 0, cells[a] - 1);
         key |= Spread3(std::uint64_t(i)) << a;
     }
     return key;
