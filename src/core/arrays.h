@@ -69,6 +69,15 @@ struct LaneBounds16 {
     }
 };
 
+/// v.resize(n), reserving a quarter more when the capacity must grow: scratch whose size drifts from step
+/// to step (tree cells, contact lists) then reallocates a few times instead of at every small growth (a
+/// reallocation of the 64k-vorton tree's buffers costs ~40 ms of page faults and copying, a frame hitch).
+template <class T>
+void ResizeWithHeadroom(std::vector<T>& v, std::size_t n) {
+    if (n > v.capacity()) v.reserve(n + n / 4);
+    v.resize(n);
+}
+
 struct Vec3Array {
     std::vector<float> x, y, z;
 

@@ -321,10 +321,10 @@ void TreeCode::Build(const SourceSet& src, const UniformGrid& grid, LeafMode mod
         layerOffset[l] = total;
         total += layerStart[l].size() - 1;
     }
-    nodes.resize(total);
-    payload.resize(total);
-    mom.resize(total);
-    dipoles.resize(dipole ? total : 0);
+    ResizeWithHeadroom(nodes, total);
+    ResizeWithHeadroom(payload, total);
+    ResizeWithHeadroom(mom, total);
+    ResizeWithHeadroom(dipoles, dipole ? total : 0);
 
     // 3. Bottom-up reduction, each layer in parallel over fixed chunks of cells.
     {
