@@ -49,7 +49,9 @@ struct Diagnostics {
     double fuelMass = 0;                   ///< rho0 Sum Y_f V (kg, Boussinesq parcel mass rho0 V).
 };
 
-/// Per-phase timings of the last step (milliseconds of wall time; for profiling only).
+/// Per-phase timings of the last step (milliseconds of wall time; for profiling only). With tracers and Euler
+/// steps the tracers' sampling ("velocity") and advection ("advect_tracers") run alongside stretching to
+/// heat, so those phases overlap in time and their sum can exceed the step.
 struct PhaseTimes {
     static constexpr int kCount = 12;
     double ms[kCount] = {};
