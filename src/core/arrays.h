@@ -69,6 +69,15 @@ struct LaneBounds16 {
     }
 };
 
+/// The cell holding coordinate t (in cell units) among n >= 1 cells: floor(t) clamped to [0, n - 1], without
+/// ever converting an out-of-range float to int (undefined behaviour): NaN, which a grid of infinite extent
+/// gives (inf / inf; found by fuzzing), maps to cell 0. The same value as the clamp for every finite t.
+inline int CellIndex(double t, int n) {
+    if (!(t >= 1.0)) return 0;  // below the second cell, or NaN
+    if (!(t < double(n))) return n - 1;
+    return int(t);
+}
+
 /// v.resize(n), reserving a quarter more when the capacity must grow: scratch whose size drifts from step
 /// to step (tree cells, contact lists) then reallocates a few times instead of at every small growth (a
 /// reallocation of the 64k-vorton tree's buffers costs ~40 ms of page faults and copying, a frame hitch).

@@ -253,7 +253,7 @@ void SlabBins::Build(const UniformGrid& g, const Vec3Array& pos) {
     slabOf.resize(np);
     for (std::size_t p = 0; p < np; ++p) {
         int k = 0;
-        if (!g.Collapsed(2)) k = std::clamp(int(std::floor((pos.z[p] - g.min.z) / g.cell[2])), 0, slabs - 1);
+        if (!g.Collapsed(2)) k = CellIndex((pos.z[p] - g.min.z) / g.cell[2], slabs);
         slabOf[p] = k;
         ++start[std::size_t(k) + 1];
     }

@@ -25,39 +25,17 @@ namespace {
 
 constexpr double kFourThirdsPi = 4.18879020478639098;
 
-// Deterministic parallel scalar splat: particles binned by the z-cell of their stencil (stable counting
-// sort), slabs processed in even, then odd phases, so no two tasks write the same node layer.
+// Deterministic parallel scalar splat over SlabBins (particles binned by the z-cell of their stencil with a
+// stable counting sort, slabs processed in even, then odd phases, so no two tasks write the same node layer).
 void SplatSlabs(const UniformGrid& g, const Vec3Array& pos, PhysicsScratch& ps) {
-    const std::size_t np = pos.size();
     ps.density.assign(g.NodeCount(), 0.0f);
-    const int slabs = std::max(1, g.nodes[2] - 1);
-    ps.splatStart.assign(std::size_t(slabs) + 1, 0);
-    ps.splatOrder.resize(np);
-    ps.splatSlab.resize(np);
-    for (std::size_t p = 0; p < np; ++p) {
-        int k = 0;
-        if (!g.Collapsed(2)) k = std::clamp(int(std::floor((pos.z[p] - g.min.z) / g.cell[2])), 0, slabs - 1);
-        ps.splatSlab[p] = k;
-        ++ps.splatStart[std::size_t(k) + 1];
-    }
-    for (int s = 0; s < slabs; ++s) ps.splatStart[s + 1] += ps.splatStart[s];
-    ps.splatFill.assign(ps.splatStart.begin(), ps.splatStart.end() - 1);
-    for (std::size_t p = 0; p < np; ++p) ps.splatOrder[ps.splatFill[ps.splatSlab[p]]++] = std::uint32_t(p);
-    for (int phase = 0; phase < 2; ++phase) {
-        const std::size_t count = std::size_t((slabs - phase + 1) / 2);
-        ParallelChunks(count, 1, [&](std::size_t b, std::size_t e) {
-            for (std::size_t t = b; t < e; ++t) {
-                const int s = int(2 * t) + phase;
-                for (std::uint32_t o = ps.splatStart[s]; o < ps.splatStart[s + 1]; ++o) {
-                    const std::uint32_t p = ps.splatOrder[o];
-                    const float v = ps.splatValue[p];
-                    if (v == 0.0f) continue;
-                    const Stencil st = g.StencilAt(pos.get(p));
-                    for (int c = 0; c < 8; ++c) ps.density[st.index[c]] += st.weight[c] * v;
-                }
-            }
-        });
-    }
+    ps.densityBins.Build(g, pos);
+    ps.densityBins.ForEachPhased([&](std::uint32_t p) {
+        const float v = ps.splatValue[p];
+        if (v == 0.0f) return;
+        const Stencil st = g.StencilAt(pos.get(p));
+        for (int c = 0; c < 8; ++c) ps.density[st.index[c]] += st.weight[c] * v;
+    });
 }
 
 // grad rho' at every node: central differences, one-sided at the faces, zero on collapsed axes.

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/arrays.h"
+#include "grid/uniform_grid.h"
 
 namespace vorton::detail {
 
@@ -50,8 +51,7 @@ struct PhysicsScratch {
     // Baroclinic: density deviation rho' on the grid nodes and its gradient.
     std::vector<float> density, gradRho[3];
     std::vector<float> splatValue;
-    std::vector<std::uint32_t> splatStart, splatOrder, splatFill;
-    std::vector<int> splatSlab;
+    SlabBins densityBins;  ///< Vortons by z-slab for the deterministic density splat.
 };
 
 }  // namespace vorton::detail

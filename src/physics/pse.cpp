@@ -365,7 +365,8 @@ void BuildPsePartition(const Vec3Array& pos, float cell, PsePartition* p) {
     }
     const double inv = 1.0 / double(cell);
     std::uint64_t dims[3];
-    for (int a = 0; a < 3; ++a) dims[a] = std::uint64_t(std::min(std::floor((hi[a] - lo[a]) * inv), double(1 << 20))) + 3;
+    // Cells per axis, at most 2^20 + 1 (NaN from an infinite box: 1; CellIndex never converts it to int).
+    for (int a = 0; a < 3; ++a) dims[a] = std::uint64_t(CellIndex((hi[a] - lo[a]) * inv, (1 << 20) + 1)) + 3;
     p->nx = dims[0];
     p->ny = dims[1];
     p->nz = dims[2];
@@ -373,8 +374,7 @@ void BuildPsePartition(const Vec3Array& pos, float cell, PsePartition* p) {
         for (std::size_t i = b; i < e; ++i) {
             std::uint64_t c[3];
             for (int a = 0; a < 3; ++a) {
-                const double t = std::floor((double((*axis[a])[i]) - lo[a]) * inv);
-                c[a] = 1 + std::uint64_t(std::clamp(t, 0.0, double(dims[a] - 3)));
+                c[a] = 1 + std::uint64_t(CellIndex((double((*axis[a])[i]) - lo[a]) * inv, int(dims[a] - 2)));
             }
             p->key[i] = c[0] + dims[0] * (c[1] + dims[1] * c[2]);
             p->order[i] = std::uint32_t(i);

@@ -46,7 +46,7 @@ void FreeSpacePotential::Build(const SourceSet& src, const UniformGrid& grid) {
                 int i = 0;
                 if (leaf[a] > 1) {
                     const double t = (double(pos[a]) - double(grid.min[a])) / mBlockSize[a];
-                    i = int(std::clamp(std::floor(t), 0.0, double(leaf[a] - 1)));
+                    i = CellIndex(t, leaf[a]);
                 }
                 id += std::size_t(i) * stride;
                 stride *= std::size_t(leaf[a]);

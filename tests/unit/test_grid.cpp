@@ -3,8 +3,10 @@
 // linear fields (to float round-off), splatting conserves totals.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "core/parallel.h"
 #include "grid/uniform_grid.h"
@@ -212,4 +214,35 @@ TEST(Grid, KnownExtraBoxGivesTheSameFit) {
         }
         EXPECT_LT(read.Max().x, 10.0f);  // the stray point never stretches the grid
     }
+}
+
+// Cell indices from coordinates (SlabBins, the PSE cell list, the Poisson boundary's blocks): floor clamped
+// to the cells for every finite value, and cell 0 for NaN, which a grid of infinite extent produces (inf / inf;
+// the API fuzzer reached it with positions near the largest float). Converting NaN to int is undefined
+// behaviour, so UBSan in CI is the other half of this test.
+TEST(Grid, CellIndexClampsAndMapsNaNToTheFirstCell) {
+    EXPECT_EQ(CellIndex(-3.5, 8), 0);
+    EXPECT_EQ(CellIndex(0.0, 8), 0);
+    EXPECT_EQ(CellIndex(0.999, 8), 0);
+    EXPECT_EQ(CellIndex(1.0, 8), 1);
+    EXPECT_EQ(CellIndex(6.999, 8), 6);
+    EXPECT_EQ(CellIndex(7.0, 8), 7);
+    EXPECT_EQ(CellIndex(1e30, 8), 7);
+    EXPECT_EQ(CellIndex(std::numeric_limits<double>::infinity(), 8), 7);
+    EXPECT_EQ(CellIndex(-std::numeric_limits<double>::infinity(), 8), 0);
+    EXPECT_EQ(CellIndex(std::numeric_limits<double>::quiet_NaN(), 8), 0);
+    for (double t = -2.0; t < 10.0; t += 0.37) EXPECT_EQ(CellIndex(t, 8), std::clamp(int(std::floor(t)), 0, 7)) << t;
+    // A grid of infinite extent: every point lands in some slab.
+    UniformGrid g;
+    g.nodes[0] = g.nodes[1] = 2;
+    g.nodes[2] = 5;
+    g.min = {-std::numeric_limits<float>::infinity(), 0.0f, -std::numeric_limits<float>::infinity()};
+    g.cell[0] = g.cell[1] = 1.0f;
+    g.cell[2] = std::numeric_limits<float>::infinity();
+    Vec3Array p;
+    for (float z : {0.0f, 3e38f, -3e38f, std::numeric_limits<float>::infinity()}) p.push_back({0.0f, 0.0f, z});
+    SlabBins bins;
+    bins.Build(g, p);
+    ASSERT_EQ(bins.start.size(), 5u);
+    EXPECT_EQ(bins.start.back(), p.size());
 }
