@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "core/rng.h"
 
@@ -28,6 +29,26 @@ Status Bad(const char* field, double v, const char* expect) {
 }
 
 bool FiniteVec(Vec3 v) { return IsFinite(v); }
+
+// The lattice generators visit every cell of a box around the shape, with the spacing hs that gives the
+// shape's volume / count per vorton. A shape far thinner or longer than hs would visit ~1e10 cells (minutes:
+// a ring with core_radius = 1e-5 radius), or put all its points in no cell at all (an empty ring, which
+// then ran without a word) or far too many (a tube much shorter than its core): refused with the fields
+// named. The cell count is taken in double before any int conversion; 1e8 cells is about a second of loop.
+constexpr double kMaxLatticeCells = 1e8;
+
+Status LatticeTooLarge(const std::string& shape, double cells) {
+    return Status::Invalid(shape + ": too thin or too long for its vorton spacing (the generating lattice would have " +
+                           Num(cells) + " cells, limit 1e8); make the shape less extreme");
+}
+
+// made vortons against the count asked: none, or more than 8x, means the lattice does not resolve the shape.
+Status CheckMade(const std::string& shape, std::size_t made, int count, double hs) {
+    if (made > 0 && made <= 8 * std::size_t(count) + 64) return {};
+    return Status::Invalid(shape + ": the lattice of spacing " + Num(hs) + " m (volume / count) gives " +
+                           std::to_string(made) + " vortons for count " + std::to_string(count) +
+                           ": the shape is too thin or too short for that spacing; change count or the shape");
+}
 
 // Orthonormal frame (e1, e2, axis).
 void Frame(Vec3 axis, Vec3* e1, Vec3* e2) {
@@ -56,7 +77,11 @@ Status MakeRing(const RingDesc& d, float ambientTemperature, std::vector<VortonD
     const double R = d.radius;
     const double tube = 2.0 * kPi * R * kPi * cut * cut;
     const double hs = std::cbrt(tube / d.count);
-    const int nr = int(std::ceil((R + cut) / hs)), nz = int(std::ceil(cut / hs));
+    const std::string shape = "ring.core_radius = " + Num(d.coreRadius) + " (ring.radius = " + Num(d.radius) +
+                              ", ring.count = " + std::to_string(d.count) + ")";
+    const double nrD = std::ceil((R + cut) / hs), nzD = std::ceil(cut / hs);
+    if (4.0 * nrD * nrD * 2.0 * nzD > kMaxLatticeCells) return LatticeTooLarge(shape, 4.0 * nrD * nrD * 2.0 * nzD);
+    const int nr = int(nrD), nz = int(nzD);
     struct P {
         double x, y, z, f, rho;
     };
@@ -71,6 +96,7 @@ Status MakeRing(const RingDesc& d, float ambientTemperature, std::vector<VortonD
                 const double f = gauss ? std::exp(-dist2 / (double(d.coreRadius) * d.coreRadius)) : 1.0;
                 pts.push_back({x, y, z, f, rho});
             }
+    if (Status st = CheckMade(shape, pts.size(), d.count, hs); !st.ok()) return st;
     // Normalise so the discrete circulation Sum omega V / (2 pi rho) equals Gamma exactly.
     double gammaUnit = 0;
     for (const P& p : pts) gammaUnit += p.f * hs * hs * hs / (2.0 * kPi * p.rho);
@@ -173,9 +199,14 @@ Status MakeSheet(const SheetDesc& d, float ambientTemperature, std::vector<Vorto
     const Vec3 eu = jump / dU, ew = Cross(n, eu);
     // Lattice: layers across the thickness first (at least one), then a square in-plane spacing.
     const double hs = std::cbrt(double(d.length) * d.width * d.thickness / d.count);
-    const int nt = std::max(1, int(std::lround(d.thickness / hs)));
-    const double h2 = std::sqrt(double(d.length) * d.width * nt / d.count);
-    const int nu = std::max(1, int(std::lround(d.length / h2))), nw = std::max(1, int(std::lround(d.width / h2)));
+    const double ntD = std::max(1.0, std::round(d.thickness / hs));
+    const double h2 = std::sqrt(double(d.length) * d.width * ntD / d.count);
+    const double nuD = std::max(1.0, std::round(d.length / h2)), nwD = std::max(1.0, std::round(d.width / h2));
+    if (!(ntD * nuD * nwD <= kMaxLatticeCells))
+        return LatticeTooLarge("sheet.length = " + Num(d.length) + ", sheet.width = " + Num(d.width) +
+                                   ", sheet.thickness = " + Num(d.thickness) + " (sheet.count = " + std::to_string(d.count) + ")",
+                               ntD * nuD * nwD);
+    const int nt = int(ntD), nu = int(nuD), nw = int(nwD);
     const double hu = double(d.length) / nu, hw = double(d.width) / nw, hn = double(d.thickness) / nt;
     const float r = float(std::cbrt(3.0 * hu * hw * hn / (4.0 * kPi)));  // V = cell volume
     // omega = n x dU / t: Sum omega V = n x dU * length * width (the sheet strength times its area).
@@ -211,9 +242,13 @@ Status MakeTube(const TubeDesc& d, float ambientTemperature, std::vector<VortonD
     const bool gauss = d.profile == RingProfile::Gaussian;
     const double cut = gauss ? 2.5 * d.coreRadius : d.coreRadius;  // as for rings
     const double hs = std::cbrt(kPi * cut * cut * d.length / d.count);
-    const int ns = std::max(1, int(std::lround(d.length / hs)));
+    const std::string shape = "tube.core_radius = " + Num(d.coreRadius) + " (tube.length = " + Num(d.length) +
+                              ", tube.count = " + std::to_string(d.count) + ")";
+    const double nsD = std::max(1.0, std::round(d.length / hs)), ncD = std::ceil(cut / hs);
+    if (!(nsD * 4.0 * ncD * ncD <= kMaxLatticeCells)) return LatticeTooLarge(shape, nsD * 4.0 * ncD * ncD);
+    const int ns = int(nsD);
     const double ha = double(d.length) / ns;
-    const int nc = int(std::ceil(cut / hs));
+    const int nc = int(ncD);
     // One cross-section (in-plane lattice), normalised so that Sum omega hs^2 = Gamma exactly.
     struct P {
         double x, y, f;
@@ -228,6 +263,7 @@ Status MakeTube(const TubeDesc& d, float ambientTemperature, std::vector<VortonD
             section.push_back({x, y, f});
             unit += f * hs * hs;
         }
+    if (Status st = CheckMade(shape, section.size() * std::size_t(ns), d.count, hs); !st.ok()) return st;
     const double w0 = unit > 0 ? d.circulation / unit : 0.0;
     const float r = float(std::cbrt(3.0 * hs * hs * ha / (4.0 * kPi)));
     const double k = 2.0 * kPi / d.wavelength;

@@ -297,3 +297,60 @@ TEST(Scenes, TracerBoxLatticeHasAboutCountPointsForAnyAspectRatio) {
     ASSERT_TRUE(MakeTracerBox({-1, -1, -1}, {1, 1, 1}, 8000, &cube).ok());
     EXPECT_NEAR(double(cube.size()), 8000.0, 0.3 * 8000.0);
 }
+
+// The vorton generators place their lattice with the spacing volume / count. A ring or tube far thinner,
+// shorter or longer than that spacing used to run for minutes (ring core 1e-5 of its radius: 1.5e8 lattice
+// cells; 1e-9: 3e13), return no vortons without a word (ring core 1e-4, tube 1e5 long) or 580x the count (a
+// tube 1e-5 long): now an error that names the fields, returned at once; ordinary shapes are unchanged.
+TEST(Scenes, ExtremeShapesAreRefusedWithTheirFieldsNamedInsteadOfHangingOrComingOutEmpty) {
+    auto ring = [](float core) {
+        RingDesc r;
+        r.radius = 1.0f;
+        r.coreRadius = core;
+        r.count = 1000;
+        std::vector<VortonDesc> v;
+        const Status st = MakeRing(r, 300.0f, &v);
+        EXPECT_TRUE(st.ok() || v.empty()) << "nothing is appended on error";
+        return st;
+    };
+    auto tube = [](float length) {
+        TubeDesc t;
+        t.length = length;
+        t.coreRadius = 1.0f;
+        t.count = 1000;
+        std::vector<VortonDesc> v;
+        const Status st = MakeTube(t, 300.0f, &v);
+        EXPECT_TRUE(st.ok() || v.empty());
+        return st;
+    };
+    for (float core : {1e-4f, 1e-5f, 1e-9f, 1e-30f}) {
+        const Status st = ring(core);
+        EXPECT_FALSE(st.ok()) << core;
+        EXPECT_NE(st.message.find("ring.core_radius"), std::string::npos) << st.message;
+    }
+    for (float length : {1e5f, 1e-5f, 1e-30f, 1e30f}) {
+        const Status st = tube(length);
+        EXPECT_FALSE(st.ok()) << length;
+        EXPECT_NE(st.message.find("tube.core_radius"), std::string::npos) << st.message;
+    }
+    SheetDesc sheet;
+    sheet.length = 1e-10f;
+    sheet.width = 1e-10f;
+    sheet.thickness = 1e10f;
+    sheet.count = 1000;
+    std::vector<VortonDesc> v;
+    const Status st = MakeSheet(sheet, 300.0f, &v);
+    EXPECT_FALSE(st.ok());
+    EXPECT_NE(st.message.find("sheet.thickness"), std::string::npos) << st.message;
+    // Ordinary shapes still give about their count (the lattice's rounding: within 2x here).
+    EXPECT_TRUE(ring(0.1f).ok());
+    EXPECT_TRUE(tube(2.0f).ok());
+    RingDesc thin;
+    thin.radius = 1.0f;
+    thin.coreRadius = 0.02f;
+    thin.count = 4000;
+    std::vector<VortonDesc> rv;
+    ASSERT_TRUE(MakeRing(thin, 300.0f, &rv).ok());
+    EXPECT_GT(double(rv.size()), 4000 / 2.0);
+    EXPECT_LT(double(rv.size()), 4000 * 2.0);
+}
