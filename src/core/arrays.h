@@ -78,9 +78,10 @@ inline int CellIndex(double t, int n) {
     return int(t);
 }
 
-/// v.resize(n), reserving a quarter more when the capacity must grow: scratch whose size drifts from step
-/// to step (tree cells, contact lists) then reallocates a few times instead of at every small growth (a
-/// reallocation of the 64k-vorton tree's buffers costs ~40 ms of page faults and copying, a frame hitch).
+/// v.resize(n), reserving a quarter more when the capacity must grow: buffers resized to an exact size that
+/// drifts up from step to step (the treecode's cell arrays) then reallocate a few times instead of at every
+/// small growth (a reallocation of the 64k-vorton tree's buffers costs ~40 ms of page faults and copying, a
+/// frame hitch). push_back-grown lists already grow geometrically and need no such help.
 template <class T>
 void ResizeWithHeadroom(std::vector<T>& v, std::size_t n) {
     if (n > v.capacity()) v.reserve(n + n / 4);
