@@ -49,6 +49,9 @@ target_link_libraries(vorton PUBLIC TBB::tbb PRIVATE Eigen3::Eigen $<BUILD_INTER
 target_compile_options(vorton PRIVATE -ffp-contract=off -fno-math-errno -fno-trapping-math)
 target_compile_definitions(vorton PRIVATE EIGEN_MPL2_ONLY)
 set_target_properties(vorton PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# vorton::GetBuildInfo (vorton/version.h): only this file sees the version and build type.
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/core/build_info.cpp PROPERTIES COMPILE_DEFINITIONS
+    "VORTON_VERSION_STRING=\"${PROJECT_VERSION}\";VORTON_BUILD_TYPE=\"$<IF:$<CONFIG:>,unknown,$<CONFIG>>\"")
 
 # Scene files (JSON) and the shared scene library used by demo, tests and bench.
 if(VORTON_BUILD_TESTS OR VORTON_BUILD_BENCH OR VORTON_BUILD_DEMO OR VORTON_BUILD_C_API)

@@ -1,308 +1,231 @@
 // SPDX-License-Identifier: MIT
-// Command-line parsing for vorton-demo. Every error names the flag and the value (exit code 2).
+// Command-line parsing for vorton-demo: the demo's own flags (DemoFlags), the loop over argv, --help, and
+// the checks of flags that cannot take effect together. Every error names the flag and the value (exit 2).
 #include "cli.h"
 
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
-#include <cstring>
-#include <set>
+#include <cstdio>
+
+#include "cli_values.h"
 
 namespace vorton::demo {
 
 namespace {
 
-Status Bad(const std::string& flag, const std::string& value, const std::string& why) {
-    return Status::Invalid(flag + " " + value + ": " + why);
-}
+using Vals = const std::vector<std::string>&;
+using Str = const std::string&;
 
-bool ToFloat(const std::string& s, float* out) {
-    if (s.empty()) return false;
-    char* end = nullptr;
-    errno = 0;
-    const double d = std::strtod(s.c_str(), &end);
-    if (*end != '\0' || errno == ERANGE || !std::isfinite(d)) return false;
-    *out = float(d);
-    return std::isfinite(*out);
-}
-
-bool ToLong(const std::string& s, long* out) {
-    if (s.empty()) return false;
-    char* end = nullptr;
-    errno = 0;
-    const long v = std::strtol(s.c_str(), &end, 10);
-    if (*end != '\0' || errno == ERANGE) return false;
+Status Dir(Str flag, Str v, std::string* out) {
+    if (v.empty()) return Bad(flag, "\"\"", "expected a directory");
     *out = v;
-    return true;
-}
-
-Status ParseFloatIn(const std::string& flag, const std::string& v, float lo, float hi, bool openLo, float* out) {
-    float f;
-    if (!ToFloat(v, &f)) return Bad(flag, v, "expected a finite number");
-    if (f < lo || f > hi || (openLo && f == lo))
-        return Bad(flag, v, "out of range " + std::string(openLo ? "(" : "[") + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-    *out = f;
     return {};
 }
 
-Status ParseIntIn(const std::string& flag, const std::string& v, long lo, long hi, long* out) {
-    long i;
-    if (!ToLong(v, &i)) return Bad(flag, v, "expected an integer");
-    if (i < lo || i > hi) return Bad(flag, v, "out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-    *out = i;
-    return {};
-}
-
-template <class E>
-Status ParseEnum(const std::string& flag, const std::string& v, E* out) {
-    if (!Parse(v, out)) return Bad(flag, v, "unknown name");
-    return {};
-}
-
-Status ParseMollify(const std::string& flag, const std::string& v, float* out) {
-    if (v == "off") {
-        *out = 0.0f;
-        return {};
-    }
-    return ParseFloatIn(flag, v, 0.0f, 100.0f, true, out);
-}
-
-Status ParseVec(const std::string& flag, const std::string& v, Vec3* out) {
-    float c[3];
-    std::size_t start = 0;
-    for (int a = 0; a < 3; ++a) {
-        const std::size_t comma = v.find(',', start);
-        if ((a < 2) == (comma == std::string::npos)) return Bad(flag, v, "expected X,Y,Z");
-        const std::string part = v.substr(start, a < 2 ? comma - start : std::string::npos);
-        if (!ToFloat(part, &c[a])) return Bad(flag, v, "expected X,Y,Z of finite numbers");
-        start = comma + 1;
-    }
-    *out = {c[0], c[1], c[2]};
-    return {};
-}
-
-const std::set<std::string> kValueFlags = {
-    "--scene",      "--steps",  "--dt",     "--threads",     "--velocity",    "--mollify", "--vortons",
-    "--tracers",    "--viscosity", "--integrator", "--stats", "--theta",      "--leaf",    "--poisson-bc",
-    "--regrid",     "--diffusivity", "--gravity", "--buoyancy", "--frames",   "--every",   "--size",
-    "--pathlines",  "--camera", "--compare", "--substeps", "--restore"};
-
-}  // namespace
-
-const char* UsageText() {
-    return "usage: vorton-demo [options]\n"
-           "  --scene NAME|FILE.json   scene (built-in names map to scenes/NAME.json)\n"
-           "  --steps K  --dt S  --threads T  --vortons N  --tracers M\n"
-           "  --velocity direct-vortons|direct-grid|tree-grid|tree-vortons|poisson\n"
-           "  --mollify L|off  --theta X  --leaf original|super  --poisson-bc tight|expanded|free-space\n"
-           "  --regrid none|pic  --integrator euler|midpoint  --viscosity NU  --diffusivity KAPPA\n"
-           "  --gravity X,Y,Z  --buoyancy GAIN\n"
-           "  --stats FILE.jsonl  --hash  --no-render  --quiet\n"
-           "  --substeps auto|off|N   adaptive sub-stepping (default auto: on, cap from the scene; N: cap)\n"
-           "  --save-every K DIR      write DIR/snapshot_<step>.vsnap every K steps\n"
-           "  --restore FILE          continue from a snapshot (same scene and flags): --steps more steps,\n"
-           "                          numbered from the snapshot's step\n"
-           "  --frames DIR  --every K  --size WxH  --pathlines N  --camera orbit|fixed\n"
-           "      frames go to DIR/frame_00000.png (initial state, then every K-th step; default\n"
-           "      DIR frames, K 1, or steps/150 rounded up for long runs; size 640x480; N 256 vortons\n"
-           "      and 256 tracers, 40 vortons per panel with --compare; 0 = no path lines)\n"
-           "  --compare LIST   e.g. direct-vortons,tree-grid:mollify=off,tree-grid:mollify=2\n"
-           "      one run per setting (method[:key=value...], keys: velocity mollify theta leaf\n"
-           "      poisson-bc regrid integrator viscosity threads); writes DIR/compare.png\n"
-           "Exit codes: 0 ok, 2 invalid input (or frames not writable), 3 the simulation became non-finite.\n";
-}
-
-Status ParseOptions(int argc, char** argv, Options* o) {
-    for (int i = 1; i < argc; ++i) {
-        const std::string flag = argv[i];
-        auto value = [&](std::string* v) -> Status {
-            if (i + 1 >= argc) return Status::Invalid(flag + ": missing value");
-            *v = argv[++i];
-            return {};
-        };
-        std::string v;
-        Status st;
-        long n = 0;
-        float f = 0;
-        if (flag == "--help" || flag == "-h") {
-            o->help = true;
-        } else if (flag == "--hash") {
-            o->hash = true;
-        } else if (flag == "--no-render") {
-            o->noRender = true;
-        } else if (flag == "--quiet") {
-            o->quiet = true;
-        } else if (flag == "--save-every") {
-            // Two values: the period and the directory.
-            if (i + 2 >= argc) return Status::Invalid(flag + ": expected K DIR");
-            const std::string k = argv[++i], dir = argv[++i];
-            if (!(st = ParseIntIn(flag, k, 1, 100000000, &n)).ok()) return st;
-            if (dir.empty()) return Bad(flag, k + " \"\"", "expected a directory");
-            o->saveEvery = int(n);
-            o->saveDir = dir;
-        } else if (!kValueFlags.count(flag)) {
-            return Status::Invalid(flag + ": unknown option (see --help)");
-        } else if (!(st = value(&v)).ok()) {
-            return st;
-        } else if (flag == "--scene") {
-            o->scene = v;
-        } else if (flag == "--steps") {
-            if (!(st = ParseIntIn(flag, v, 0, 100000000, &n)).ok()) return st;
-            o->steps = int(n);
-        } else if (flag == "--dt") {
-            if (!(st = ParseFloatIn(flag, v, 0.0f, 1e3f, true, &f)).ok()) return st;
-            o->dt = f;
-        } else if (flag == "--threads") {
-            if (!(st = ParseIntIn(flag, v, 0, 256, &n)).ok()) return st;
-            o->threads = int(n);
-        } else if (flag == "--velocity") {
-            VelocityMethod m;
-            if (!(st = ParseEnum(flag, v, &m)).ok()) return st;
-            o->velocity = m;
-        } else if (flag == "--mollify") {
-            if (!(st = ParseMollify(flag, v, &f)).ok()) return st;
-            o->mollify = f;
-        } else if (flag == "--vortons") {
-            if (!(st = ParseIntIn(flag, v, 1, 50000000, &n)).ok()) return st;
-            o->vortons = n;
-        } else if (flag == "--tracers") {
-            if (!(st = ParseIntIn(flag, v, 0, 100000000, &n)).ok()) return st;
-            o->tracers = n;
-        } else if (flag == "--viscosity") {
-            if (!(st = ParseFloatIn(flag, v, 0.0f, 1e6f, false, &f)).ok()) return st;
-            o->viscosity = f;
-        } else if (flag == "--integrator") {
-            Integrator m;
-            if (!(st = ParseEnum(flag, v, &m)).ok()) return st;
-            o->integrator = m;
-        } else if (flag == "--theta") {
-            if (!(st = ParseFloatIn(flag, v, 0.0f, 2.0f, false, &f)).ok()) return st;
-            o->theta = f;
-        } else if (flag == "--leaf") {
-            LeafMode m;
-            if (!(st = ParseEnum(flag, v, &m)).ok()) return st;
-            o->leaf = m;
-        } else if (flag == "--poisson-bc") {
-            PoissonBoundary m;
-            if (!(st = ParseEnum(flag, v, &m)).ok()) return st;
-            o->poissonBc = m;
-        } else if (flag == "--regrid") {
-            Regrid m;
-            if (!(st = ParseEnum(flag, v, &m)).ok()) return st;
-            o->regrid = m;
-        } else if (flag == "--diffusivity") {
-            if (!(st = ParseFloatIn(flag, v, 0.0f, 1e6f, false, &f)).ok()) return st;
-            o->diffusivity = f;
-        } else if (flag == "--gravity") {
-            Vec3 g;
-            if (!(st = ParseVec(flag, v, &g)).ok()) return st;
-            o->gravity = g;
-        } else if (flag == "--buoyancy") {
-            if (!(st = ParseFloatIn(flag, v, -1e6f, 1e6f, false, &f)).ok()) return st;
-            o->buoyancy = f;
-        } else if (flag == "--substeps") {
-            if (v == "off") {
-                o->substepsOff = true;
-            } else if (v != "auto") {
-                if (!ToLong(v, &n)) return Bad(flag, v, "expected auto, off or a sub-step cap in [1, 1024]");
-                if (!(st = ParseIntIn(flag, v, 1, 1024, &n)).ok()) return st;
-                o->maxSubsteps = int(n);
-            }
-        } else if (flag == "--restore") {
-            if (v.empty()) return Bad(flag, "\"\"", "expected a snapshot file");
-            o->restorePath = v;
-        } else if (flag == "--stats") {
-            o->statsPath = v;
-        } else if (flag == "--frames") {
-            if (v.empty()) return Bad(flag, "\"\"", "expected a directory");
-            o->framesDir = v;
-        } else if (flag == "--every") {
-            if (!(st = ParseIntIn(flag, v, 1, 1000000, &n)).ok()) return st;
-            o->every = int(n);
-        } else if (flag == "--size") {
-            const std::size_t x = v.find('x');
-            long w = 0, h = 0;
-            if (x == std::string::npos || !ToLong(v.substr(0, x), &w) || !ToLong(v.substr(x + 1), &h))
-                return Bad(flag, v, "expected WxH, e.g. 640x480");
-            if (w < 16 || h < 16 || w > 8192 || h > 8192) return Bad(flag, v, "width and height must be in [16, 8192]");
-            o->width = int(w);
-            o->height = int(h);
-        } else if (flag == "--pathlines") {
-            if (!(st = ParseIntIn(flag, v, 0, 1000000, &n)).ok()) return st;
-            o->pathlines = int(n);
-        } else if (flag == "--camera") {
-            if (v != "orbit" && v != "fixed") return Bad(flag, v, "expected orbit or fixed");
-            o->camera = v;
-        } else if (flag == "--compare") {
-            if (v.empty()) return Bad(flag, "\"\"", "expected a comma-separated list of methods");
-            o->compare = v;
-        } else {
-            return Status::Invalid(flag + ": unknown option (see --help)");
-        }
-    }
-    if (!o->compare.empty() && (o->saveEvery > 0 || !o->restorePath.empty()))
-        return Status::Invalid("--compare " + o->compare + ": cannot be combined with --save-every or --restore");
-    return {};
-}
-
-Status ApplyOverride(const std::string& key, const std::string& value, io::Scene* scene) {
-    Settings& s = scene->settings;
-    const std::string flag = "--" + key;
-    Status st;
-    float f = 0;
-    if (key == "mollify") {
-        st = ParseMollify(flag, value, &f);
-        if (st.ok()) s.mollify = f;
-    } else if (key == "theta") {
-        st = ParseFloatIn(flag, value, 0.0f, 2.0f, false, &f);
-        if (st.ok()) s.theta = f;
-    } else if (key == "leaf") {
-        st = ParseEnum(flag, value, &s.leaf);
-    } else if (key == "poisson-bc") {
-        st = ParseEnum(flag, value, &s.poissonBoundary);
-    } else if (key == "regrid") {
-        st = ParseEnum(flag, value, &s.regrid);
-    } else if (key == "integrator") {
-        st = ParseEnum(flag, value, &s.integrator);
-    } else if (key == "viscosity") {
-        st = ParseFloatIn(flag, value, 0.0f, 1e6f, false, &f);
-        if (st.ok()) s.viscosity = f;
-    } else if (key == "velocity") {
-        st = ParseEnum(flag, value, &s.velocityMethod);
-    } else if (key == "threads") {
-        long n = 0;
-        st = ParseIntIn(flag, value, 0, 256, &n);
-        if (st.ok()) s.threads = int(n);
-    } else {
-        st = Status::Invalid(key + "=" + value + ": unknown setting");
-    }
+Status IntInto(Str flag, Str v, long lo, long hi, int* out) {
+    long n = 0;
+    Status st = ParseIntIn(flag, v, lo, hi, &n);
+    if (st.ok()) *out = int(n);
     return st;
 }
 
-Status ApplyOptions(const Options& o, io::Scene* scene) {
-    Settings& s = scene->settings;
-    if (o.steps) scene->steps = *o.steps;
-    if (o.dt) scene->dt = *o.dt;
-    if (o.threads) s.threads = *o.threads;
-    if (o.velocity) s.velocityMethod = *o.velocity;
-    if (o.mollify) s.mollify = *o.mollify;
-    if (o.viscosity) s.viscosity = *o.viscosity;
-    if (o.integrator) s.integrator = *o.integrator;
-    if (o.theta) s.theta = *o.theta;
-    if (o.leaf) s.leaf = *o.leaf;
-    if (o.poissonBc) s.poissonBoundary = *o.poissonBc;
-    if (o.regrid) s.regrid = *o.regrid;
-    if (o.diffusivity) s.diffusivity = *o.diffusivity;
-    if (o.gravity) s.gravity = *o.gravity;
-    if (o.buoyancy) {
-        s.buoyancy = true;
-        s.heat = true;
-        s.buoyancyGain = *o.buoyancy;
+Status Video(Str flag, Str v, Options* o) {
+    const std::size_t dot = v.rfind('.');
+    const std::string ext = dot == std::string::npos ? "" : v.substr(dot + 1);
+    if (ext != "mp4" && ext != "webm" && ext != "gif") return Bad(flag, v, "expected a file ending in .mp4, .webm or .gif");
+    o->video = v;
+    return {};
+}
+
+Status Fps(Str flag, Str v, Options* o) {
+    float f = 0;
+    Status st = ParseFloatIn(flag, v, 0.0f, 1000.0f, true, &f);
+    if (st.ok()) o->fps = v;
+    return st;
+}
+
+// Flags that only matter when frames are rendered, and those --compare has no use for.
+const char* const kRenderFlags[] = {"--frames", "--every", "--size", "--pathlines", "--camera", "--video", "--fps"};
+const char* const kNotWithCompare[] = {"--every", "--camera", "--video", "--fps", "--tracers", "--stats",
+                                       "--save-every", "--restore", "--no-render", "--velocity"};
+const char* const kInfoFlags[] = {"--help", "--version", "--list-scenes"};
+
+std::string Value(int argc, char** argv, Str flag) {
+    // The value as written, for messages: the token after the last occurrence of the flag.
+    for (int i = argc - 2; i >= 1; --i)
+        if (flag == argv[i]) return std::string(" ") + argv[i + 1];
+    return "";
+}
+
+Status CheckCombinations(int argc, char** argv, const Options& o) {
+    auto has = [&](const char* f) { return o.given.count(f) > 0; };
+    for (const char* info : kInfoFlags)
+        if (has(info) && o.given.size() > 1)
+            return Status::Invalid(std::string(info) + ": give it alone (it prints and exits; other options would have no effect)");
+    for (const char* f : kRenderFlags)
+        if (has(f) && has("--no-render"))
+            return Status::Invalid(f + Value(argc, argv, f) + ": no effect with --no-render (nothing is rendered)");
+    if (has("--fps") && !has("--video"))
+        return Status::Invalid("--fps" + Value(argc, argv, "--fps") + ": sets the frame rate of --video; give --video FILE too");
+    if (!o.compare.empty()) {
+        for (const char* f : kNotWithCompare) {
+            if (!has(f)) continue;
+            const std::string why = std::string(f) == "--velocity"  ? "every --compare entry names its own method"
+                                    : std::string(f) == "--tracers" ? "--compare draws vorton path lines only (no tracers are simulated)"
+                                                                    : "has no effect with --compare (one image of one run per setting)";
+            return Status::Invalid(f + Value(argc, argv, f) + ": " + why);
+        }
     }
-    // The demo sub-steps adaptively unless told not to (the library default is off).
-    s.adaptiveSubsteps = !o.substepsOff;
-    if (o.maxSubsteps) s.maxSubsteps = *o.maxSubsteps;
-    return Validate(s);
+    return {};
+}
+
+}  // namespace
+
+const std::vector<DemoFlag>& DemoFlags() {
+    static const std::vector<DemoFlag> flags = {
+        {"--scene", "NAME|FILE.json", 1, "scene (built-in names map to scenes/NAME.json; see --list-scenes)",
+         [](Str, Vals v, Options* o) {
+             o->scene = v[0];
+             return Status{};
+         }},
+        {"--vortons", "N", 1, "rescale the scene's vorton distributions to about N vortons",
+         [](Str f, Vals v, Options* o) { return ParseIntIn(f, v[0], 1, 50000000, &o->vortons); }},
+        {"--tracers", "M", 1, "rescale the scene's tracer boxes to about M tracers",
+         [](Str f, Vals v, Options* o) { return ParseIntIn(f, v[0], 0, 100000000, &o->tracers); }},
+        {"--stats", "FILE.jsonl", 1, "one JSON line per step (plot with tools/plot_stats.py)",
+         [](Str, Vals v, Options* o) {
+             o->statsPath = v[0];
+             return Status{};
+         }},
+        {"--hash", nullptr, 0, "print the state hash after the run (last line)",
+         [](Str, Vals, Options* o) {
+             o->hash = true;
+             return Status{};
+         }},
+        {"--quiet", nullptr, 0, "no progress and no summary lines",
+         [](Str, Vals, Options* o) {
+             o->quiet = true;
+             return Status{};
+         }},
+        {"--save-every", "K DIR", 2, "write DIR/snapshot_<step>.vsnap every K steps",
+         [](Str f, Vals v, Options* o) {
+             Status st = IntInto(f, v[0], 1, 100000000, &o->saveEvery);
+             if (st.ok() && v[1].empty()) return Bad(f, v[0] + " \"\"", "expected a directory");
+             o->saveDir = v[1];
+             return st;
+         }},
+        {"--restore", "FILE", 1,
+         "continue from a snapshot (same scene and flags): --steps more steps,\nnumbered from the snapshot's step",
+         [](Str f, Vals v, Options* o) {
+             if (v[0].empty()) return Bad(f, "\"\"", "expected a snapshot file");
+             o->restorePath = v[0];
+             return Status{};
+         }},
+        {"--no-render", nullptr, 0, "simulate only (no frames, no video)",
+         [](Str, Vals, Options* o) {
+             o->noRender = true;
+             return Status{};
+         }},
+        {"--video", "FILE.mp4|.webm|.gif", 1,
+         "pipe the frames to ffmpeg (a separate program) as they are rendered;\nno PNGs on disk unless --frames is given too",
+         [](Str f, Vals v, Options* o) { return Video(f, v[0], o); }},
+        {"--fps", "F", 1, "frames per second of --video (default 30 / K of --every: real time at dt 1/30)",
+         [](Str f, Vals v, Options* o) { return Fps(f, v[0], o); }},
+        {"--frames", "DIR", 1, "PNG frames DIR/frame_00000.png (default frames/, initial state then every K-th step)",
+         [](Str f, Vals v, Options* o) { return Dir(f, v[0], &o->framesDir); }},
+        {"--every", "K", 1, "render every K-th step (default 1, or steps/150 rounded up for long runs)",
+         [](Str f, Vals v, Options* o) { return IntInto(f, v[0], 1, 1000000, &o->every); }},
+        {"--size", "WxH", 1, "frame size (default 640x480)",
+         [](Str f, Vals v, Options* o) { return ParseSize(f, v[0], &o->width, &o->height); }},
+        {"--pathlines", "N", 1, "path lines of N vortons and N tracers (default 256; 40 vortons with --compare; 0 = none)",
+         [](Str f, Vals v, Options* o) { return IntInto(f, v[0], 0, 1000000, &o->pathlines); }},
+        {"--camera", "orbit|fixed", 1, "orbiting (default) or fixed camera",
+         [](Str f, Vals v, Options* o) {
+             if (v[0] != "orbit" && v[0] != "fixed") return Bad(f, v[0], "expected orbit or fixed");
+             o->camera = v[0];
+             return Status{};
+         }},
+        {"--compare", "LIST", 1,
+         "e.g. direct-vortons,tree-grid:mollify=off,tree-grid:mollify=2: one run per\nsetting "
+         "(method[:key=value...]), one image DIR/compare.png of labelled panels",
+         [](Str f, Vals v, Options* o) {
+             if (v[0].empty()) return Bad(f, "\"\"", "expected a comma-separated list of methods");
+             o->compare = v[0];
+             return Status{};
+         }},
+        {"--list-scenes", nullptr, 0, "the built-in scenes and what each shows",
+         [](Str, Vals, Options* o) {
+             o->info = Options::Info::ListScenes;
+             return Status{};
+         }},
+        {"--version", nullptr, 0, "library version, compiler, build type, the ISA the kernels run on",
+         [](Str, Vals, Options* o) {
+             o->info = Options::Info::Version;
+             return Status{};
+         }},
+        {"--help", nullptr, 0, "this text",
+         [](Str, Vals, Options* o) {
+             o->info = Options::Info::Help;
+             return Status{};
+         }},
+    };
+    return flags;
+}
+
+std::string UsageText() {
+    std::string t = "usage: vorton-demo [options]   (every option either takes effect or is an error saying why)\n";
+    auto line = [&](const std::string& left, const char* help) {
+        std::string l = "  " + left;
+        const std::size_t col = 30;
+        l += l.size() < col ? std::string(col - l.size(), ' ') : "\n" + std::string(col, ' ');
+        for (const char* p = help; *p; ++p) l += *p == '\n' ? "\n" + std::string(col, ' ') : std::string(1, *p);
+        t += l + "\n";
+    };
+    t += "Simulation (over the scene file's settings):\n";
+    for (const SettingFlag& f : SettingFlags())
+        line("--" + std::string(f.key) + (f.value ? " " + std::string(f.value) : ""), f.help);
+    t += "Output and rendering:\n";
+    for (const DemoFlag& f : DemoFlags()) line(std::string(f.name) + (f.value ? " " + std::string(f.value) : ""), f.help);
+    t += "--compare keys: ";
+    bool first = true;
+    for (const SettingFlag& f : SettingFlags())
+        if (f.compareKey) t += (first ? "" : " ") + std::string(f.key), first = false;
+    t += " (each as its flag)\n";
+    t += "Exit codes: 0 ok, 2 invalid input (or output not writable, or ffmpeg missing for --video),\n"
+         "3 the simulation became non-finite.\n";
+    return t;
+}
+
+Status ParseOptions(int argc, char** argv, Options* o) {
+    io::Scene scratch;  // values of simulation flags are checked here already, before any scene is loaded
+    for (int i = 1; i < argc; ++i) {
+        const std::string flag = argv[i];
+        const std::string name = flag == "-h" ? "--help" : flag;
+        if (!o->given.insert(name).second) return Status::Invalid(name + ": given twice");
+        const SettingFlag* sf = name.rfind("--", 0) == 0 ? FindSettingFlag(name.substr(2)) : nullptr;
+        if (sf) {
+            std::string v;
+            if (sf->value) {
+                if (i + 1 >= argc) return Status::Invalid(flag + ": missing value");
+                v = argv[++i];
+            }
+            Status st = sf->apply(flag, v, &scratch);
+            if (!st.ok()) return st;
+            o->settings.emplace_back(sf, v);
+            continue;
+        }
+        const DemoFlag* df = nullptr;
+        for (const DemoFlag& f : DemoFlags())
+            if (name == f.name) df = &f;
+        if (!df) return Status::Invalid(flag + ": unknown option (see --help)");
+        if (i + df->arity >= argc)
+            return Status::Invalid(flag + (df->arity == 1 ? ": missing value" : ": expected " + std::string(df->value)));
+        std::vector<std::string> values(argv + i + 1, argv + i + 1 + df->arity);
+        i += df->arity;
+        Status st = df->parse(flag, values, o);
+        if (!st.ok()) return st;
+    }
+    // With --video, PNG frames are written only when --frames asks for them.
+    o->writeFrames = o->video.empty() || o->given.count("--frames");
+    return CheckCombinations(argc, argv, *o);
 }
 
 }  // namespace vorton::demo

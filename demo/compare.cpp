@@ -142,8 +142,32 @@ Status ParseCompareList(const std::string& list, const io::Scene& scene, std::ve
         }
         io::Scene probe = scene;
         Status st = ApplySetting(cs, &probe);
+        // A key that cannot change this entry's run is an error, like its flag (cli.h).
+        for (std::size_t k = 0; st.ok() && k < cs.overrides.size(); ++k)
+            st = CheckEffect(*FindSettingFlag(cs.overrides[k].first), cs.overrides[k].second, probe);
         if (!st.ok()) return Status::Invalid("--compare " + entry + ": " + st.message);
         out->push_back(std::move(cs));
+    }
+    return {};
+}
+
+Status CheckBaseFlags(const Options& o, const io::Scene& scene, const std::vector<CompareSetting>& settings) {
+    for (const auto& [flag, value] : o.settings) {
+        Status why;
+        bool effective = false;
+        for (const CompareSetting& cs : settings) {
+            const bool overridden = std::any_of(cs.overrides.begin(), cs.overrides.end(),
+                                                [&](const auto& kv) { return kv.first == flag->key; });
+            if (overridden) continue;
+            io::Scene sc = scene;
+            ApplySetting(cs, &sc);  // checked by ParseCompareList
+            const Status st = CheckEffect(*flag, value, sc);
+            if (st.ok()) effective = true;
+            if (!st.ok() && why.ok()) why = st;
+        }
+        if (effective) continue;
+        if (!why.ok()) return Status::Invalid(why.message + " (in every --compare entry)");
+        return Status::Invalid("--" + std::string(flag->key) + " " + value + ": every --compare entry sets " + flag->key);
     }
     return {};
 }
@@ -162,15 +186,16 @@ int RunCompare(const Options& o) {
         std::fprintf(stderr, "vorton-demo: %s\n", msg.c_str());
         return code;
     };
-    if (o.noRender) return fail("--compare writes an image; it cannot be combined with --no-render", 2);
-    if (!o.statsPath.empty()) return fail("--stats cannot be combined with --compare (one run per setting)", 2);
+    // (Flags that --compare has no use for were refused by ParseOptions.)
     io::Scene scene;
     Status st = PrepareScene(o, &scene);
+    if (st.ok()) st = CheckCounts(o, scene);
     if (!st.ok()) return fail(st.message, 2);
     // Panels show vorton path lines only, so the scene's tracers are not simulated at all.
     scene.tracers.clear();
     std::vector<CompareSetting> settings;
     st = ParseCompareList(o.compare, scene, &settings);
+    if (st.ok()) st = CheckBaseFlags(o, scene, settings);
     if (!st.ok()) return fail(st.message, 2);
 
     FrameDir out;

@@ -24,6 +24,10 @@ struct CompareSetting {
 /// copy of `scene`). Errors name the offending entry, method or key.
 Status ParseCompareList(const std::string& list, const io::Scene& scene, std::vector<CompareSetting>* out);
 
+/// The simulation flags given with --compare are the base of every entry: each must take effect in at
+/// least one entry (not overridden there by the same key, and not without effect on its method).
+Status CheckBaseFlags(const Options& options, const io::Scene& scene, const std::vector<CompareSetting>& settings);
+
 /// Applies a setting to a scene (method, then overrides in order).
 Status ApplySetting(const CompareSetting& setting, io::Scene* scene);
 

@@ -9,6 +9,8 @@
 #include <system_error>
 #include <unistd.h>
 
+#include "video.h"
+
 namespace vorton::demo {
 
 namespace fs = std::filesystem;
@@ -359,7 +361,7 @@ std::unique_ptr<FrameRecorder> FrameRecorder::Create(const Config& config, Statu
     return r;
 }
 
-Status FrameRecorder::Begin(const Simulation& sim, FrameDir& dir) {
+Status FrameRecorder::Begin(const Simulation& sim, const FrameSinks& out) {
     // Dense tracer clouds saturate at full alpha and lose their structure: fade points as the count
     // grows beyond ~1 per 40 pixels (8000 tracers in 640x480 keep 0.8).
     const double perPixel = double(sim.TracerCount()) / (double(mConfig.width) * mConfig.height);
@@ -368,14 +370,14 @@ Status FrameRecorder::Begin(const Simulation& sim, FrameDir& dir) {
     mFrame = 0;
     mRenderer->ResetHistory();
     Track(sim);
-    return RenderAndWrite(sim, 0, dir);
+    return RenderAndWrite(sim, 0, out);
 }
 
-Status FrameRecorder::AfterStep(const Simulation& sim, int stepsDone, FrameDir& dir) {
+Status FrameRecorder::AfterStep(const Simulation& sim, int stepsDone, const FrameSinks& out) {
     mView.Update(ParticleBounds(sim, true, false));
     Track(sim);  // Path lines sample every step, frames are rendered every `every` steps.
     if (stepsDone % mConfig.every != 0) return {};
-    return RenderAndWrite(sim, stepsDone, dir);
+    return RenderAndWrite(sim, stepsDone, out);
 }
 
 void FrameRecorder::Track(const Simulation& sim) {
@@ -416,7 +418,7 @@ void FrameRecorder::PermuteTracers(render::FrameInput* in) {
     in->tracerCount = int(mPerm[0].size());
 }
 
-Status FrameRecorder::RenderAndWrite(const Simulation& sim, int stepsDone, FrameDir& dir) {
+Status FrameRecorder::RenderAndWrite(const Simulation& sim, int stepsDone, const FrameSinks& out) {
     render::FrameInput in = MakeFrameInput(sim, mView.Current());
     if (in.smoke || in.flame || in.fuel || in.temperature) PermuteTracers(&in);
     const render::Camera base = render::FrameBounds(in.boundsMin, in.boundsMax);
@@ -432,8 +434,9 @@ Status FrameRecorder::RenderAndWrite(const Simulation& sim, int stepsDone, Frame
     const render::Image img = mRenderer->Render(in, cam, mOptions);
     if (img.empty()) return {StatusCode::IoError, "rendering frame " + std::to_string(mFrame) + " failed: " +
                                                       mRenderer->LastError()};
-    Status st = dir.WriteImage(img, FrameName(mFrame));
-    if (!st.ok()) return st;
+    Status st;
+    if (out.dir && !(st = out.dir->WriteImage(img, FrameName(mFrame))).ok()) return st;
+    if (out.video && !(st = out.video->Write(img)).ok()) return st;
     ++mFrame;
     return {};
 }

@@ -109,6 +109,13 @@ private:
 /// "frame_00012.png".
 std::string FrameName(int index);
 
+class VideoWriter;  // video.h
+/// Where rendered frames go: PNGs in a directory, a video (ffmpeg), or both; null = not used.
+struct FrameSinks {
+    FrameDir* dir = nullptr;
+    VideoWriter* video = nullptr;
+};
+
 /// Owns the GL context, the renderer and the camera state of the run loop. Created before the first
 /// step (so a missing OSMesa fails before simulating); fed once per step.
 class FrameRecorder {
@@ -127,15 +134,15 @@ public:
     static std::unique_ptr<FrameRecorder> Create(const Config& config, Status* status);
 
     /// Records the initial state: initial bounds, history, frame 0.
-    Status Begin(const Simulation& sim, FrameDir& dir);
+    Status Begin(const Simulation& sim, const FrameSinks& out);
     /// After each step: history every step, a frame every `every` steps.
-    Status AfterStep(const Simulation& sim, int stepsDone, FrameDir& dir);
+    Status AfterStep(const Simulation& sim, int stepsDone, const FrameSinks& out);
 
 private:
     explicit FrameRecorder(int slots) : mVortonSlots(slots), mTracerSlots(slots) {}
     void Track(const Simulation& sim);
     void PermuteTracers(render::FrameInput* in);
-    Status RenderAndWrite(const Simulation& sim, int stepsDone, FrameDir& dir);
+    Status RenderAndWrite(const Simulation& sim, int stepsDone, const FrameSinks& out);
 
     Config mConfig;
     std::unique_ptr<render::GLContext> mContext;

@@ -12,6 +12,7 @@
 #include "frames.h"
 #include "progress.h"
 #include "stats.h"
+#include "video.h"
 
 namespace vorton::demo {
 
@@ -35,6 +36,20 @@ std::string MethodCaption(const Settings& s) {
         c += b;
     }
     return c;
+}
+
+std::string VideoFps(const Options& o, int every) {
+    if (!o.fps.empty()) return o.fps;
+    return every == 1 ? "30" : "30/" + std::to_string(every);
+}
+
+std::string PlotCommand(const std::string& statsPath) {
+    // The script of this source tree when it is there (a build run in place), else the path in a checkout.
+    std::string script = std::string(VORTON_SOURCE_DIR) + "/tools/plot_stats.py";
+    if (!std::filesystem::exists(script)) script = "tools/plot_stats.py";
+    const std::filesystem::path p(statsPath);
+    const std::string png = (p.parent_path() / p.stem()).string() + ".png";
+    return "python3 " + script + " " + statsPath + " -o " + png;
 }
 
 std::string DirLabel(const std::string& dir) { return !dir.empty() && dir.back() == '/' ? dir : dir + "/"; }
@@ -66,7 +81,8 @@ Status PrepareSnapshotDir(const std::string& dir) {
 Status PrepareScene(const Options& o, io::Scene* scene) {
     Status st = io::LoadScene(o.scene.empty() ? DefaultScene() : o.scene, scene);
     if (!st.ok()) return st;
-    return ApplyOptions(o, scene);
+    // --compare checks the flags' effect per entry (CheckBaseFlags): the entries change the method.
+    return ApplyOptions(o, scene, o.compare.empty());
 }
 
 int Run(const Options& o) {
@@ -107,20 +123,36 @@ int Run(const Options& o) {
             return 2;
         }
     }
-    // Rendering is set up completely (directory probed, GL context created) before the first step, so
-    // bad output settings fail fast and leave nothing behind.
+    // Rendering is set up completely (ffmpeg found, directory probed, GL context created) before the first
+    // step, so bad output settings fail fast and leave nothing behind.
     FrameDir frames;
+    std::unique_ptr<VideoWriter> video;
+    FrameSinks sinks;
     std::unique_ptr<FrameRecorder> recorder;
+    const int every = o.every > 0 ? o.every : AutoEvery(scene.steps);
     if (!o.noRender) {
-        st = frames.Prepare(o.framesDir);
-        if (!st.ok()) {
-            std::fprintf(stderr, "vorton-demo: %s\n", st.message.c_str());
+        auto fail = [&](const Status& why) {
+            if (video) {
+                video->Finish();
+                std::remove(video->Path().c_str());
+            }
+            frames.DiscardIfEmpty();
+            std::fprintf(stderr, "vorton-demo: %s\n", why.message.c_str());
             return 2;
+        };
+        if (!o.video.empty()) {
+            video = VideoWriter::Start(o.video, o.width, o.height, VideoFps(o, every), &st);
+            if (!video) return fail(st);
+            sinks.video = video.get();
+        }
+        if (o.writeFrames) {
+            if (!(st = frames.Prepare(o.framesDir)).ok()) return fail(st);
+            sinks.dir = &frames;
         }
         FrameRecorder::Config cfg;
         cfg.width = o.width;
         cfg.height = o.height;
-        cfg.every = o.every > 0 ? o.every : AutoEvery(scene.steps);
+        cfg.every = every;
         cfg.pathlines = o.pathlines >= 0 ? o.pathlines : 256;
         cfg.pathLength = o.pathLength;
         cfg.orbit = o.camera != "fixed";
@@ -128,12 +160,8 @@ int Run(const Options& o) {
         cfg.ambientTemperature = sim->GetSettings().ambientTemperature;
         cfg.caption = scene.name + "  " + MethodCaption(sim->GetSettings());
         recorder = FrameRecorder::Create(cfg, &st);
-        if (recorder) st = recorder->Begin(*sim, frames);
-        if (!st.ok()) {
-            frames.DiscardIfEmpty();
-            std::fprintf(stderr, "vorton-demo: %s\n", st.message.c_str());
-            return 2;
-        }
+        if (recorder) st = recorder->Begin(*sim, sinks);
+        if (!st.ok()) return fail(st);
     }
     Progress progress(scene.steps, o.quiet);
     for (int k = 0; k < scene.steps; ++k) {
@@ -161,7 +189,7 @@ int Run(const Options& o) {
             }
         }
         if (recorder) {
-            st = recorder->AfterStep(*sim, int(step), frames);
+            st = recorder->AfterStep(*sim, int(step), sinks);
             if (!st.ok()) {
                 progress.Finish();
                 std::fprintf(stderr, "vorton-demo: %s\n", st.message.c_str());
@@ -171,9 +199,20 @@ int Run(const Options& o) {
         progress.Update(k + 1);
     }
     progress.Finish();
-    if (recorder && !o.quiet)
-        std::printf("vorton-demo: wrote %d frame%s (%dx%d) to %s\n", frames.Written(),
-                    frames.Written() == 1 ? "" : "s", o.width, o.height, DirLabel(frames.Path()).c_str());
+    if (video && !(st = video->Finish()).ok()) {
+        std::fprintf(stderr, "vorton-demo: %s\n", st.message.c_str());
+        return 2;
+    }
+    if (!o.quiet) {
+        auto plural = [](int n) { return n == 1 ? "" : "s"; };
+        if (sinks.dir)
+            std::printf("vorton-demo: wrote %d frame%s (%dx%d) to %s\n", frames.Written(), plural(frames.Written()),
+                        o.width, o.height, DirLabel(frames.Path()).c_str());
+        if (video)
+            std::printf("vorton-demo: wrote %d frame%s (%dx%d, %s fps) to %s\n", video->Frames(), plural(video->Frames()),
+                        o.width, o.height, VideoFps(o, every).c_str(), video->Path().c_str());
+        if (stats.is_open()) std::printf("vorton-demo: plot the run with: %s\n", PlotCommand(o.statsPath).c_str());
+    }
     if (o.hash) std::printf("state-hash: %016" PRIx64 "\n", sim->StateHash());
     return 0;
 }

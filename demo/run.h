@@ -23,6 +23,12 @@ int AutoEvery(int steps);
 /// "tree-grid mollify 2", "direct-vortons": the velocity method and its mollification.
 std::string MethodCaption(const Settings& settings);
 
+/// --fps of --video, or its default 30 / every ("30/2"): real time at the usual dt = 1/30 s.
+std::string VideoFps(const Options& options, int every);
+
+/// The command that plots a --stats file (tools/plot_stats.py), printed after a --stats run.
+std::string PlotCommand(const std::string& statsPath);
+
 /// "frames/" for "frames" or "frames/": how the demo names a directory in its messages.
 std::string DirLabel(const std::string& dir);
 

@@ -425,6 +425,7 @@ Status ParseScene(const std::string& text, const std::string& source, Scene* out
         }
         Obj root(j, "$");
         scene.name = root.String("name", scene.name);
+        scene.description = root.String("description", "");
         if (const json* s = root.Get("simulation")) ParseSimulation(*s, &scene);
         const json* v = root.Get("vortons");
         if (v) {

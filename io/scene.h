@@ -28,6 +28,7 @@ struct TracerDistribution {
 
 struct Scene {
     std::string name = "scene";
+    std::string description;  ///< One line on what the scene shows ("description"; vorton-demo --list-scenes).
     Settings settings;
     float dt = 1.0f / 30.0f;  ///< Step in s.
     int steps = 300;          ///< Default run length.

@@ -11,3 +11,4 @@
 #include "vorton/snapshot.h"
 #include "vorton/span.h"
 #include "vorton/status.h"
+#include "vorton/version.h"
