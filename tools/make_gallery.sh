@@ -2,8 +2,9 @@
 # SPDX-License-Identifier: MIT
 # Regenerates the gallery pictures docs/images/*.png (shown in docs/gallery.md) with vorton-demo.
 #   usage: tools/make_gallery.sh [path/to/vorton-demo]        (default: build/demo/vorton-demo)
-# Each picture is one frame of an ordinary demo run, copied unchanged. Renders with OSMesa (software),
-# so no display or GPU is needed. Takes a few minutes on 2 cores.
+# Each picture is one frame of an ordinary demo run, copied unchanged, or (docs/images/scenes/) a 2x2
+# contact sheet of four such frames. Renders with OSMesa (software), so no display or GPU is needed.
+# Needs ffmpeg for the contact sheets. Takes a few minutes on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 demo=${1:-build/demo/vorton-demo}
@@ -39,10 +40,29 @@ shot large-flame frame_00001.png --scene large-flame --size 480x360 --steps 180 
 # path lines swirl around the ball (the spin and the wake ring it punches into the slab).
 shot projectile-wake frame_00001.png --scene projectile --size 480x360 --steps 25 --every 25 --camera fixed
 
-# Optional: an animated GIF of the ring when ffmpeg is installed (not committed; never required).
-if command -v ffmpeg > /dev/null; then
-    "$demo" --quiet --frames "$tmp/anim" --scene ring --size 320x240 --steps 150 --every 2
-    ffmpeg -loglevel error -y -framerate 15 -i "$tmp/anim/frame_%05d.png" \
-        -vf "split[a][b];[a]palettegen[p];[b][p]paletteuse" "$tmp/ring.gif"
-    cp "$tmp/ring.gif" build/ring.gif 2> /dev/null && echo "build/ring.gif (animated, not committed)"
+# Every built-in scene: a 2x2 contact sheet of four 320x240 frames over the scene's default run (after
+# 1/4, 1/2, 3/4 and all of its steps; the initial state is left out, as emitter scenes start empty),
+# fixed camera, as docs/images/scenes/NAME.png.
+# ffmpeg (tools/setup-debian.sh) tiles the frames and stores the sheet as a palette PNG (about 4x smaller).
+if ! command -v ffmpeg > /dev/null; then
+    echo "make_gallery: the contact sheets need ffmpeg (Debian: apt-get install ffmpeg)" >&2
+    exit 2
 fi
+mkdir -p "$out/scenes"
+sheet() {
+    local name=$1 steps every
+    # The scene's default run length, at most 300 steps (10 s): leapfrog's 600 turn non-finite near step
+    # 430 until the long-run stability work lands (SPEC §2 step 9).
+    steps=$(python3 -c "import json; print(min(300, json.load(open('scenes/$name.json')).get('simulation', {}).get('steps', 300)))")
+    every=$(( (steps + 3) / 4 ))
+    "$demo" --quiet --scene "$name" --size 320x240 --camera fixed --steps $(( every * 4 )) --every "$every" \
+        --frames "$tmp/$name"
+    ffmpeg -loglevel error -y -start_number 1 -i "$tmp/$name/frame_%05d.png" \
+        -filter_complex "tile=2x2,split[a][b];[a]palettegen=max_colors=192[p];[b][p]paletteuse=dither=none" \
+        -frames:v 1 "$out/scenes/$name.png"
+    echo "$out/scenes/$name.png: $(stat -c %s "$out/scenes/$name.png") bytes  (vorton-demo --scene $name" \
+        "--size 320x240 --camera fixed --steps $(( every * 4 )) --every $every)"
+}
+for f in scenes/*.json; do
+    sheet "$(basename "$f" .json)"
+done

@@ -251,9 +251,10 @@ TEST(DemoRender, BadOutputSettingsExitTwoAndWriteNothing) {
         EXPECT_TRUE(Listing(ro).empty());
         fs::permissions(ro, fs::perms::owner_all);
     }
-    // --no-render keeps its meaning: nothing is written, not even the directory.
+    // --frames with --no-render could have no effect: refused (exit 2, naming both), nothing is written.
     const test::CliResult r = test::RunCli(kRing + " --no-render --frames " + fresh);
-    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_TRUE(Contains(r.err, "--frames " + fresh + ": no effect with --no-render")) << r.err;
     EXPECT_FALSE(fs::exists(fresh));
     fs::remove_all(base);
 }
