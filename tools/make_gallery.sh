@@ -54,6 +54,8 @@ sheet() {
     # The scene's default run length, at most 300 steps (10 s): leapfrog's 600 turn non-finite near step
     # 430 until the long-run stability work lands (SPEC §2 step 9).
     steps=$(python3 -c "import json; print(min(300, json.load(open('scenes/$name.json')).get('simulation', {}).get('steps', 300)))")
+    # The projectiles cross their slab within about a second: their sheets show the first 40 steps.
+    case $name in projectile | projectile-spiral) steps=40 ;; esac
     every=$(( (steps + 3) / 4 ))
     "$demo" --quiet --scene "$name" --size 320x240 --camera fixed --steps $(( every * 4 )) --every "$every" \
         --frames "$tmp/$name"
