@@ -233,7 +233,9 @@ TEST(DemoRender, BadOutputSettingsExitTwoAndWriteNothing) {
         {"--compare tree-grid:mollify=banana --frames " + fresh, "banana"},
     };
     for (const Case& c : cases) {
-        const test::CliResult r = test::RunCli(kRing + " " + c.args);
+        // --compare draws no tracers and renders no frame sequence: kRing without --tracers and --every.
+        const std::string run = c.args.rfind("--compare", 0) == 0 ? "--scene ring --vortons 600 --steps 6 --quiet" : kRing;
+        const test::CliResult r = test::RunCli(run + " " + c.args);
         EXPECT_EQ(r.exitCode, 2) << c.args << "\n" << r.err;
         EXPECT_TRUE(Contains(r.err, c.expect)) << c.args << " -> " << r.err;
         EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one-line message: " << r.err;
