@@ -1,6 +1,10 @@
 // SPDX-License-Identifier: MIT
 // Command-line parsing for vorton-demo: the demo's own flags (DemoFlags), the loop over argv, --help, and
 // the checks of flags that cannot take effect together. Every error names the flag and the value (exit 2).
+//
+// Hand-written rather than CLI11 (Debian libcli11-dev 2.1.2, tried for issue 17): its Range check lets
+// `--theta nan` through silently, reports `--steps x` as "Value x not in range", prints two-line messages,
+// and the --compare keys would still need these parsers, so one value would be checked two ways.
 #include "cli.h"
 
 #include <cstdio>
