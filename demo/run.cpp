@@ -140,11 +140,6 @@ int Run(const Options& o) {
             std::fprintf(stderr, "vorton-demo: %s\n", why.message.c_str());
             return 2;
         };
-        if (!o.video.empty()) {
-            video = VideoWriter::Start(o.video, o.width, o.height, VideoFps(o, every), &st);
-            if (!video) return fail(st);
-            sinks.video = video.get();
-        }
         if (o.writeFrames) {
             if (!(st = frames.Prepare(o.framesDir)).ok()) return fail(st);
             sinks.dir = &frames;
@@ -160,8 +155,15 @@ int Run(const Options& o) {
         cfg.ambientTemperature = sim->GetSettings().ambientTemperature;
         cfg.caption = scene.name + "  " + MethodCaption(sim->GetSettings());
         recorder = FrameRecorder::Create(cfg, &st);
-        if (recorder) st = recorder->Begin(*sim, sinks);
-        if (!st.ok()) return fail(st);
+        if (!recorder) return fail(st);
+        // ffmpeg starts last, once everything else is ready, so a failed setup leaves no half-made movie
+        // (a missing ffmpeg is still reported before the first step, and fail() removes the frames dir).
+        if (!o.video.empty()) {
+            video = VideoWriter::Start(o.video, o.width, o.height, VideoFps(o, every), &st);
+            if (!video) return fail(st);
+            sinks.video = video.get();
+        }
+        if (!(st = recorder->Begin(*sim, sinks)).ok()) return fail(st);
     }
     Progress progress(scene.steps, o.quiet);
     for (int k = 0; k < scene.steps; ++k) {
