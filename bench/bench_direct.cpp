@@ -7,7 +7,7 @@
 #include <thread>
 
 #include "bench_common.h"
-#include "core/simulation_impl.h"
+#include "simulation/simulation_impl.h"
 #include "vorton/vorton.h"
 
 namespace vorton::bench {

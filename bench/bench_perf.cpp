@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "bench_common.h"
-#include "core/simulation_impl.h"
+#include "simulation/simulation_impl.h"
 #include "vorton/vorton.h"
 
 namespace vorton::bench {
@@ -301,14 +301,14 @@ int RunPerf(bool quick) {
         Row("ms_step_scale_64k_1m", MsPerStep(*sim, 1, quick ? 2 : 5), "ms", "runs");
         // 6. Memory per particle: capacities of the per-particle arrays the core keeps.
         const auto& im = sim->GetImpl();
-        std::size_t vb = im.pos.bytes() + im.vort.bytes() + im.vel.bytes() + im.radius.capacity() * 4;
-        for (const auto& h : im.hist) vb += h.bytes();
-        vb += (im.temperature.capacity() + im.fuel.capacity() + im.flame.capacity() + im.vortonAge.capacity() +
-               im.vortonLifetime.capacity()) * 4;
-        std::size_t tb = im.tracerPos.bytes() + im.tracerVel.bytes() +
-                         (im.tracerAge.capacity() + im.tracerLifetime.capacity()) * 4;
-        Row("bytes_per_vorton", double(vb) / double(im.pos.size()), "B", "<=64");
-        Row("bytes_per_tracer", double(tb) / double(im.tracerPos.size()), "B", "<=32");
+        std::size_t vb = im.vortons.pos.bytes() + im.vortons.vort.bytes() + im.vortons.vel.bytes() + im.vortons.radius.capacity() * 4;
+        for (const auto& h : im.vortons.hist) vb += h.bytes();
+        vb += (im.vortons.temperature.capacity() + im.vortons.fuel.capacity() + im.vortons.flame.capacity() + im.vortons.age.capacity() +
+               im.vortons.lifetime.capacity()) * 4;
+        std::size_t tb = im.tracers.pos.bytes() + im.tracers.vel.bytes() +
+                         (im.tracers.age.capacity() + im.tracers.lifetime.capacity()) * 4;
+        Row("bytes_per_vorton", double(vb) / double(im.vortons.pos.size()), "B", "<=64");
+        Row("bytes_per_tracer", double(tb) / double(im.tracers.pos.size()), "B", "<=32");
     }
     return 0;
 }

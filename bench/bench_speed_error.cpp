@@ -16,7 +16,7 @@
 #include <oneapi/tbb/task_arena.h>
 
 #include "bench_common.h"
-#include "core/simulation_impl.h"
+#include "simulation/simulation_impl.h"
 #include "scene.h"
 
 namespace vorton::bench {

@@ -166,7 +166,7 @@ public:
     Diagnostics ComputeDiagnostics() const;
     const PhaseTimes& LastPhaseTimes() const;
 
-    struct Impl;  ///< Private (src/core/simulation_impl.h).
+    struct Impl;  ///< Private (src/simulation/simulation_impl.h).
     Impl& GetImpl() { return *mImpl; }
     const Impl& GetImpl() const { return *mImpl; }
 

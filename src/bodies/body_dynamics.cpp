@@ -53,13 +53,13 @@ void SamplePoints(const BodyDesc& b, float cell, Vec3 (&out)[kSamples]) {
 
 }  // namespace
 
-double SampleBodyDensity(const Simulation::Impl& sim, const BodyDesc& body) {
+double SampleBodyDensity(const BodyStage& sim, const BodyDesc& body) {
     const Settings& s = sim.settings;
-    const std::size_t n = sim.pos.size();
-    if (!s.heat || n == 0 || sim.temperature.size() != n) return s.ambientDensity;
+    const std::size_t n = sim.vortons.pos.size();
+    if (!s.heat || n == 0 || sim.vortons.temperature.size() != n) return s.ambientDensity;
     // Kernel widths: the cells of this step's grid; a collapsed axis (or no grid yet) uses the spacing of
     // the largest vortons, as the density grid of the baroclinic stage does.
-    const float rmax = *std::max_element(sim.radius.begin(), sim.radius.end());
+    const float rmax = *std::max_element(sim.vortons.radius.begin(), sim.vortons.radius.end());
     const float spacing = float(std::cbrt(kFourThirdsPi)) * rmax;
     const UniformGrid& g = sim.velocity.grid;
     float h[3];
@@ -73,11 +73,11 @@ double SampleBodyDensity(const Simulation::Impl& sim, const BodyDesc& body) {
         [&](std::size_t b, std::size_t e) {
             DensitySums d;
             for (std::size_t i = b; i < e; ++i) {
-                const float t = sim.temperature[i];
+                const float t = sim.vortons.temperature[i];
                 const double dev = double(rho0) * (double(t0) / t - 1.0);
-                const double r = sim.radius[i];
+                const double r = sim.vortons.radius[i];
                 const double vol = kFourThirdsPi * r * r * r * invCell;
-                const Vec3 x = sim.pos.get(i);
+                const Vec3 x = sim.vortons.pos.get(i);
                 for (int k = 0; k < kSamples; ++k) {
                     double w = 1.0;
                     for (int a = 0; a < 3 && w > 0.0; ++a)
@@ -103,7 +103,7 @@ double SampleBodyDensity(const Simulation::Impl& sim, const BodyDesc& body) {
     return double(rho0) + mean / kSamples;
 }
 
-void AdvanceBody(const Simulation::Impl& sim, BodyDesc* b, float dt) {
+void AdvanceBody(const BodyStage& sim, BodyDesc* b, float dt) {
     if (b->mode == BodyMode::Fixed) return;
     if (b->mode == BodyMode::Dynamic) {
         const Vec3 g = sim.settings.gravity;

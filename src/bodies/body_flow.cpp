@@ -146,7 +146,7 @@ bool ApplyAll(const std::vector<FlowConstants>& flows, const std::vector<Vec3>& 
 
 }  // namespace
 
-void AdvectByBodyFlows(Simulation::Impl& sim, float dt) {
+void AdvectByBodyFlows(BodyStage& sim, float dt) {
     BodyScratch& bs = sim.bodyScratch;
     std::vector<FlowConstants>& flows = bs.flows;
     std::vector<Vec3>& centre = bs.flowCentre;
@@ -163,9 +163,9 @@ void AdvectByBodyFlows(Simulation::Impl& sim, float dt) {
             reach2.push_back(reach * reach);
         }
     }
-    ApplyAll(flows, centre, reach2, sim.pos, &sim.vel, dt, nullptr);
-    bs.tracerMask.resize(sim.tracerPos.size());
-    bs.tracersFinite = ApplyAll(flows, centre, reach2, sim.tracerPos, &sim.tracerVel, dt, bs.tracerMask.data());
+    ApplyAll(flows, centre, reach2, sim.vortons.pos, &sim.vortons.vel, dt, nullptr);
+    bs.tracerMask.resize(sim.tracers.pos.size());
+    bs.tracersFinite = ApplyAll(flows, centre, reach2, sim.tracers.pos, &sim.tracers.vel, dt, bs.tracerMask.data());
     bs.movedTracers.clear();
 }
 

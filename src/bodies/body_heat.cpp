@@ -34,13 +34,13 @@ bool Touching(const BodyDesc& body, float reach, Vec3 x, float r) {
 
 }  // namespace
 
-BodyExchange ExchangeHeat(Simulation::Impl& sim, const BodyDesc& body, float dt) {
-    const std::size_t n = sim.pos.size();
-    if (n == 0 || sim.temperature.size() != n || !(body.conductivity > 0.0f)) return {};
+BodyExchange ExchangeHeat(BodyStage& sim, const BodyDesc& body, float dt) {
+    const std::size_t n = sim.vortons.pos.size();
+    if (n == 0 || sim.vortons.temperature.size() != n || !(body.conductivity > 0.0f)) return {};
     const float reach = BoundingRadius(body);
     const double cp = double(sim.settings.ambientDensity) * sim.settings.combustionConstants.specificHeat;
     auto capacity = [&](std::size_t i) {
-        return cp * kFourThirdsPi * double(sim.radius[i]) * sim.radius[i] * sim.radius[i];
+        return cp * kFourThirdsPi * double(sim.vortons.radius[i]) * sim.vortons.radius[i] * sim.vortons.radius[i];
     };
 
     double a = 1.0 - std::exp(-double(body.conductivity) * dt);
@@ -51,7 +51,7 @@ BodyExchange ExchangeHeat(Simulation::Impl& sim, const BodyDesc& body, float dt)
             [&](std::size_t b, std::size_t e) {
                 BodyExchange ex;
                 for (std::size_t i = b; i < e; ++i)
-                    if (Touching(body, reach, sim.pos.get(i), sim.radius[i])) ex.capacity += capacity(i);
+                    if (Touching(body, reach, sim.vortons.pos.get(i), sim.vortons.radius[i])) ex.capacity += capacity(i);
                 return ex;
             },
             Combine);
@@ -65,10 +65,10 @@ BodyExchange ExchangeHeat(Simulation::Impl& sim, const BodyDesc& body, float dt)
         [&](std::size_t b, std::size_t e) {
             BodyExchange ex;
             for (std::size_t i = b; i < e; ++i) {
-                if (!Touching(body, reach, sim.pos.get(i), sim.radius[i])) continue;
-                const float t0 = sim.temperature[i];
+                if (!Touching(body, reach, sim.vortons.pos.get(i), sim.vortons.radius[i])) continue;
+                const float t0 = sim.vortons.temperature[i];
                 const float t1 = t0 + (tb - t0) * af;
-                sim.temperature[i] = t1;
+                sim.vortons.temperature[i] = t1;
                 const double q = capacity(i) * (double(t1) - double(t0));
                 ex.heat += q;
                 ex.capacity += capacity(i);

@@ -108,12 +108,12 @@ bool FiniteBody(const BodyDesc& d) {
 
 }  // namespace
 
-Status StepBodies(Simulation::Impl& sim, float dt) {
+Status StepBodies(BodyStage& sim, float dt) {
     if (sim.bodies.empty()) return {};
-    sim.tracerBox.valid = false;  // the body flows and collisions move tracers
+    sim.tracers.box.valid = false;  // the body flows and collisions move tracers
     PhaseTimer timer;
-    const float tracerMass = sim.tracerPos.size() > 0 ? TracerMass(sim) : 0.0f;
-    const bool heat = sim.settings.heat && sim.temperature.size() == sim.pos.size();
+    const float tracerMass = sim.tracers.pos.size() > 0 ? TracerMass(sim) : 0.0f;
+    const bool heat = sim.settings.heat && sim.vortons.temperature.size() == sim.vortons.pos.size();
     // Every body moves, then the flows of all bodies move the particles (one pass), then each body in turn
     // exchanges momentum and heat with the fluid at its contacts.
     for (BodyInfo& info : sim.bodies) AdvanceBody(sim, &info.desc, dt);
@@ -157,10 +157,10 @@ Status StepBodies(Simulation::Impl& sim, float dt) {
             b.angularVelocity = b.angularVelocity + AngularVelocityChange(b, imp.angular);
         }
     }
-    sim.times.ms[kPhaseBodies] += timer.Lap();
+    sim.log.times.ms[kPhaseBodies] += timer.Lap();
     // The tracer arrays were finite after advection; the flow pass and the collisions checked what they
     // wrote, so the stage's finiteness check need not scan them again.
-    if (sim.bodyScratch.tracersFinite) sim.verifiedFinite = kCheckTracerPos | kCheckTracerVel;
+    if (sim.bodyScratch.tracersFinite) sim.log.verifiedFinite = kCheckTracerPos | kCheckTracerVel;
     for (const BodyInfo& info : sim.bodies)
         if (!FiniteBody(info.desc))
             return {StatusCode::NonFinite, "non-finite body #" + std::to_string(info.handle.id) +

@@ -20,10 +20,10 @@
 
 namespace vorton::detail {
 
-float TracerMass(Simulation::Impl& sim) {
+float TracerMass(BodyStage& sim) {
     const Settings& s = sim.settings;
     if (s.tracerVolume > 0.0f) return s.ambientDensity * s.tracerVolume;
-    const std::size_t n = sim.tracerPos.size();
+    const std::size_t n = sim.tracers.pos.size();
     if (sim.tracerVolumeAuto == 0.0f && n > 0) {
         // Automatic: the axis-aligned box around the tracers (collapsed axes skipped) over their count.
         const auto ext = [](const std::vector<float>& v) {
@@ -32,7 +32,7 @@ float TracerMass(Simulation::Impl& sim) {
         };
         double vol = 1.0;
         int active = 0;
-        for (const std::vector<float>* c : {&sim.tracerPos.x, &sim.tracerPos.y, &sim.tracerPos.z}) {
+        for (const std::vector<float>* c : {&sim.tracers.pos.x, &sim.tracers.pos.y, &sim.tracers.pos.z}) {
             const double e = ext(*c);
             if (e > 0) {
                 vol *= e;
@@ -45,21 +45,21 @@ float TracerMass(Simulation::Impl& sim) {
     return s.ambientDensity * sim.tracerVolumeAuto;
 }
 
-void PrepareTracerContacts(Simulation::Impl& sim, const BodyDesc& body, std::size_t index) {
-    const std::size_t n = sim.tracerPos.size();
+void PrepareTracerContacts(BodyStage& sim, const BodyDesc& body, std::size_t index) {
+    const std::size_t n = sim.tracers.pos.size();
     BodyScratch& bs = sim.bodyScratch;
     bs.tracerContacts.clear();
     if (n == 0) return;
-    if (sim.tracerVel.size() != n) sim.tracerVel.resize(n);
+    if (sim.tracers.vel.size() != n) sim.tracers.vel.resize(n);
     // "Touching" is closer than the clearance: a centre the float query puts just outside may lie just
     // inside in exact arithmetic, so it is projected too (to the clearance, far below physical lengths).
     const float clear = Clearance(body);
     const float reach = BoundingRadius(body) + clear;
     const Vec3 c = body.position;
     auto touching = [&](std::size_t i) {
-        const Vec3 rel = sim.tracerPos.get(i) - c;
+        const Vec3 rel = sim.tracers.pos.get(i) - c;
         if (Dot(rel, rel) > reach * reach) return false;  // outside the bounding sphere
-        return QuerySurface(body, sim.tracerPos.get(i)).distance < clear;
+        return QuerySurface(body, sim.tracers.pos.get(i)).distance < clear;
     };
     if (index >= kMaskedBodies || bs.tracerMask.size() != n) {
         bs.tracerTouching.resize(n);
@@ -89,7 +89,7 @@ void PrepareTracerContacts(Simulation::Impl& sim, const BodyDesc& body, std::siz
         if (bs.tracerTouching[q]) bs.tracerContacts.push_back(bs.candidates[q]);
 }
 
-void LinearizeTracerCollisions(const Simulation::Impl& sim, const BodyDesc& body, float tracerMass,
+void LinearizeTracerCollisions(const BodyStage& sim, const BodyDesc& body, float tracerMass,
                                BodyLinearization* lin) {
     const BodyScratch& bs = sim.bodyScratch;
     const std::size_t m = bs.tracerContacts.size();
@@ -105,10 +105,10 @@ void LinearizeTracerCollisions(const Simulation::Impl& sim, const BodyDesc& body
             BodyLinearization l;
             for (std::size_t q = b; q < e; ++q) {
                 const std::uint32_t i = bs.tracerContacts[q];
-                const SurfacePoint sp = QuerySurface(body, sim.tracerPos.get(i));
+                const SurfacePoint sp = QuerySurface(body, sim.tracers.pos.get(i));
                 const Vec3 xn = sp.contact + sp.normal * clear;
                 const double s[3] = {double(xn.x) - c.x, double(xn.y) - c.y, double(xn.z) - c.z};
-                const double u[3] = {sim.tracerVel.x[i], sim.tracerVel.y[i], sim.tracerVel.z[i]};
+                const double u[3] = {sim.tracers.vel.x[i], sim.tracers.vel.y[i], sim.tracers.vel.z[i]};
                 const double su[3] = {s[1] * u[2] - s[2] * u[1], s[2] * u[0] - s[0] * u[2],
                                       s[0] * u[1] - s[1] * u[0]};
                 // [s]x and [s]x [s]x = s s^T - |s|^2 I.
@@ -142,7 +142,7 @@ void LinearizeTracerCollisions(const Simulation::Impl& sim, const BodyDesc& body
     }
 }
 
-BodyExchange CollideTracers(Simulation::Impl& sim, const BodyDesc& body, float tracerMass) {
+BodyExchange CollideTracers(BodyStage& sim, const BodyDesc& body, float tracerMass) {
     const BodyScratch& bs = sim.bodyScratch;
     const std::size_t m = bs.tracerContacts.size();
     if (m == 0) return {};
@@ -154,12 +154,12 @@ BodyExchange CollideTracers(Simulation::Impl& sim, const BodyDesc& body, float t
         BodyExchange ex;
         for (std::size_t q = b; q < e; ++q) {
             const std::uint32_t i = bs.tracerContacts[q];
-            const SurfacePoint sp = QuerySurface(body, sim.tracerPos.get(i));
+            const SurfacePoint sp = QuerySurface(body, sim.tracers.pos.get(i));
             const Vec3 xn = sp.contact + sp.normal * clear;
             const Vec3 vs = SurfaceVelocity(body, xn);
-            const Vec3 u = sim.tracerVel.get(i);
-            sim.tracerPos.set(i, xn);
-            sim.tracerVel.set(i, vs);
+            const Vec3 u = sim.tracers.vel.get(i);
+            sim.tracers.pos.set(i, xn);
+            sim.tracers.vel.set(i, vs);
             ex.nonFinite |= !IsFinite(xn) || !IsFinite(vs);
             const double dp[3] = {mass * (double(vs.x) - u.x), mass * (double(vs.y) - u.y),
                                   mass * (double(vs.z) - u.z)};

@@ -96,10 +96,10 @@ bool Touching(const BodyDesc& body, float reach, Vec3 x, float r, SurfacePoint* 
 }
 
 // Fluid velocity at the contact points of the touching vortons, without each vorton's own field.
-void ContactVelocities(Simulation::Impl& sim, BodyScratch& bs) {
+void ContactVelocities(BodyStage& sim, BodyScratch& bs) {
     const VelocityContext& vc = sim.velocity;
     const std::size_t m = bs.contacts.size();
-    const std::size_t n = sim.pos.size();
+    const std::size_t n = sim.vortons.pos.size();
     const bool sourcesValid = vc.sources.size() == n;
     const bool grid = vc.hasNodeVelocity && vc.nodeVelocity.size() == vc.velocityGrid.NodeCount();
     bs.contactVelocity.resize(m);
@@ -148,12 +148,12 @@ struct ContactPlan {
     float l = 0.0f, k = 0.0f;  // distance from the contact point; k = patch / V (target = k d x v_rel)
 };
 
-ContactPlan Plan(const Simulation::Impl& sim, const BodyDesc& body, float clear, std::size_t k) {
+ContactPlan Plan(const BodyStage& sim, const BodyDesc& body, float clear, std::size_t k) {
     const BodyScratch& bs = sim.bodyScratch;
     const std::uint32_t i = bs.contacts[k];
-    const float r = sim.radius[i];
+    const float r = sim.vortons.radius[i];
     ContactPlan p;
-    p.sp = QuerySurface(body, sim.pos.get(i));
+    p.sp = QuerySurface(body, sim.vortons.pos.get(i));
     p.vrel = bs.contactVelocity.get(k) - SurfaceVelocity(body, p.sp.contact);
     p.d = PlacementDirection(p.sp.normal, p.vrel);
     p.l = std::max(r, p.sp.distance);
@@ -195,8 +195,8 @@ BodyLinearization CombineLin(const BodyLinearization& a, const BodyLinearization
 
 }  // namespace
 
-void PrepareVortonContacts(Simulation::Impl& sim, const BodyDesc& body) {
-    const std::size_t n = sim.pos.size();
+void PrepareVortonContacts(BodyStage& sim, const BodyDesc& body) {
+    const std::size_t n = sim.vortons.pos.size();
     BodyScratch& bs = sim.bodyScratch;
     bs.contacts.clear();
     if (n == 0) return;
@@ -206,7 +206,7 @@ void PrepareVortonContacts(Simulation::Impl& sim, const BodyDesc& body) {
     ParallelChunks(n, 2048, [&](std::size_t b, std::size_t e) {
         SurfacePoint sp;
         for (std::size_t i = b; i < e; ++i)
-            bs.touching[i] = Touching(body, reach, sim.pos.get(i), sim.radius[i], &sp);
+            bs.touching[i] = Touching(body, reach, sim.vortons.pos.get(i), sim.vortons.radius[i], &sp);
     });
     for (std::size_t i = 0; i < n; ++i)
         if (bs.touching[i]) bs.contacts.push_back(std::uint32_t(i));
@@ -214,19 +214,19 @@ void PrepareVortonContacts(Simulation::Impl& sim, const BodyDesc& body) {
     if (m == 0) return;
     bs.contactPoint.resize(m);
     for (std::size_t k = 0; k < m; ++k)
-        bs.contactPoint.set(k, QuerySurface(body, sim.pos.get(bs.contacts[k])).contact);
+        bs.contactPoint.set(k, QuerySurface(body, sim.vortons.pos.get(bs.contacts[k])).contact);
     ContactVelocities(sim, bs);
     // Sheet share: the touching vortons' patches V^(2/3) cover at most the body's surface; where they
     // over-cover it (vortons pushed together at the surface) they share it in proportion.
     double patches = 0.0;
     for (std::uint32_t i : bs.contacts) {
-        const double r = sim.radius[i];
+        const double r = sim.vortons.radius[i];
         patches += std::cbrt(kFourThirdsPi * r * r * r) * std::cbrt(kFourThirdsPi * r * r * r);
     }
     bs.sheetShare = float(std::min(1.0, SurfaceArea(body) / patches));
 }
 
-void LinearizeVortonBoundary(const Simulation::Impl& sim, const BodyDesc& body, BodyLinearization* lin) {
+void LinearizeVortonBoundary(const BodyStage& sim, const BodyDesc& body, BodyLinearization* lin) {
     const BodyScratch& bs = sim.bodyScratch;
     const std::size_t m = bs.contacts.size();
     if (m == 0) return;
@@ -244,14 +244,14 @@ void LinearizeVortonBoundary(const Simulation::Impl& sim, const BodyDesc& body, 
             for (std::size_t q = b; q < e; ++q) {
                 const std::uint32_t i = bs.contacts[q];
                 const ContactPlan p = Plan(sim, body, clear, q);
-                const double r = sim.radius[i];
+                const double r = sim.vortons.radius[i];
                 const double vol = kFourThirdsPi * r * r * r;
                 const double s[3] = {double(p.xn.x) - c.x, double(p.xn.y) - c.y, double(p.xn.z) - c.z};
                 const Vec3 cp = p.sp.contact - c;
                 const double a[3] = {cp.x, cp.y, cp.z};
                 const double d[3] = {p.d.x, p.d.y, p.d.z};
                 const Vec3 u = bs.contactVelocity.get(q);
-                const Vec3 w = sim.vort.get(i);
+                const Vec3 w = sim.vortons.vort.get(i);
                 const Vec3 du = Cross(p.d, u);
                 const Vec3 wn = p.sp.normal * Dot(w, p.sp.normal);
                 // Constant part: alpha' - alpha at X = 0.
@@ -303,7 +303,7 @@ void LinearizeVortonBoundary(const Simulation::Impl& sim, const BodyDesc& body, 
     *lin = CombineLin(*lin, sum);
 }
 
-BodyExchange ApplyVortonBoundary(Simulation::Impl& sim, const BodyDesc& body) {
+BodyExchange ApplyVortonBoundary(BodyStage& sim, const BodyDesc& body) {
     const BodyScratch& bs = sim.bodyScratch;
     const std::size_t m = bs.contacts.size();
     if (m == 0) return {};
@@ -318,15 +318,15 @@ BodyExchange ApplyVortonBoundary(Simulation::Impl& sim, const BodyDesc& body) {
         for (std::size_t q = b; q < e; ++q) {
             const std::uint32_t i = bs.contacts[q];
             const ContactPlan p = Plan(sim, body, clear, q);
-            const float r = sim.radius[i];
-            const Vec3 w = sim.vort.get(i);
+            const float r = sim.vortons.radius[i];
+            const Vec3 w = sim.vortons.vort.get(i);
             // Correction that cancels the residual slip, and the normal component relaxed to the body's.
             const Vec3 n = p.sp.normal;
             const Vec3 change =
                 Cross(p.d, p.vrel) * p.k + n * (2.0f * body.spin * Dot(body.angularVelocity, n) - Dot(w, n));
             const Vec3 wn = w + change * gain;
-            sim.pos.set(i, p.xn);
-            sim.vort.set(i, wn);
+            sim.vortons.pos.set(i, p.xn);
+            sim.vortons.vort.set(i, wn);
             // Impulse and angular impulse of the vorticity change at the new position, in double.
             const double vol = kFourThirdsPi * double(r) * r * r;
             const double s1[3] = {double(p.xn.x) - c.x, double(p.xn.y) - c.y, double(p.xn.z) - c.z};

@@ -1,17 +1,19 @@
 // SPDX-License-Identifier: MIT
-// Finiteness checks of the state (issue 7): Simulation::Step checks what each stage wrote before the next
-// stage runs, so a NaN or inf is reported where it appears (step, sub-step, stage) and never propagates;
-// RestoreSnapshot checks the whole restored state.
+// Finiteness checks of the state (issue 7): the step checks what each stage wrote before the next stage
+// runs, so a NaN or inf is reported where it appears (step, sub-step, stage) and never propagates;
+// RestoreSnapshot checks the whole restored state. The check of a whole state is in simulation/diagnostics.h.
 #pragma once
 
-#include <string>
+#include <cstddef>
+#include <vector>
 
-#include "core/simulation_impl.h"
+#include "core/arrays.h"
 
 namespace vorton::detail {
 
 /// Groups of state a stage writes. A stage checks only what it wrote: with 256k tracers each group of
-/// tracer arrays is 3 MB to read, and a check of everything after every stage cost 1.5 ms per step.
+/// tracer arrays is 3 MB to read, and a check of everything after every stage cost 1.5 ms per step. Each
+/// particle channel names its group (core/particle_sets.h).
 enum CheckGroup : unsigned {
     kCheckMotion = 1,     ///< Vorton position and velocity.
     kCheckStrength = 2,   ///< Vorton vorticity, temperature, fuel, flame.
@@ -23,7 +25,8 @@ enum CheckGroup : unsigned {
     kCheckAll = 127,
 };
 
-/// The first non-finite value in `groups` ("vorton vorticity #3", "body #1 state"), or "" when finite.
-std::string FirstNonFiniteItem(const Simulation::Impl& sim, unsigned groups);
+/// Index of the first non-finite item (or SIZE_MAX). Deterministic and parallel.
+std::size_t FirstNonFinite(const Vec3Array& a);
+std::size_t FirstNonFinite(const std::vector<float>& a);
 
 }  // namespace vorton::detail

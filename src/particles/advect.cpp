@@ -85,27 +85,28 @@ bool Axpy(const Vec3Array& x, const Vec3Array& u, float s, Vec3Array* out, float
     return r.bad == 0;
 }
 
-void Advect(Simulation::Impl& sim, float dt) {
-    if (sim.settings.integrator == Integrator::Midpoint) {
+void Advect(const Settings& settings, VelocityContext& vc, StageLog& log, VortonSet& vortons, TracerSet& tracers,
+            float dt) {
+    if (settings.integrator == Integrator::Midpoint) {
         // Predictor to the half step, then velocity there (vorticity as updated by this step's physics).
-        Axpy(sim.pos, sim.vel, 0.5f * dt, &sim.midPos);
-        Axpy(sim.tracerPos, sim.tracerVel, 0.5f * dt, &sim.midTracerPos);
-        EvaluateVelocity(sim, sim.midPos, &sim.midTracerPos, &sim.vel, &sim.tracerVel);
+        Axpy(vortons.pos, vortons.vel, 0.5f * dt, &vortons.midPos);
+        Axpy(tracers.pos, tracers.vel, 0.5f * dt, &tracers.midPos);
+        EvaluateVelocity(settings, vortons, {vortons.midPos, &vortons.vel, &tracers.midPos, &tracers.vel}, vc, log);
     }
-    AdvectVortons(sim, dt);
-    sim.verifiedFinite = AdvectTracers(sim, dt, &sim.times.ms[kPhaseAdvectTracers]) ? unsigned(kCheckTracerPos) : 0u;
+    AdvectVortons(vortons, dt, log);
+    log.verifiedFinite = AdvectTracers(tracers, dt, &log.times.ms[kPhaseAdvectTracers]) ? unsigned(kCheckTracerPos) : 0u;
 }
 
-void AdvectVortons(Simulation::Impl& sim, float dt) {
+void AdvectVortons(VortonSet& vortons, float dt, StageLog& log) {
     PhaseTimer timer;
-    Axpy(sim.pos, sim.vel, dt, &sim.pos);
-    sim.times.ms[kPhaseAdvectVortons] += timer.Lap();
+    Axpy(vortons.pos, vortons.vel, dt, &vortons.pos);
+    log.times.ms[kPhaseAdvectVortons] += timer.Lap();
 }
 
-bool AdvectTracers(Simulation::Impl& sim, float dt, double* ms) {
+bool AdvectTracers(TracerSet& tracers, float dt, double* ms) {
     PhaseTimer timer;
-    const bool finite = Axpy(sim.tracerPos, sim.tracerVel, dt, &sim.tracerPos, sim.tracerBox.box);
-    sim.tracerBox.valid = finite && sim.tracerPos.size() > 0;
+    const bool finite = Axpy(tracers.pos, tracers.vel, dt, &tracers.pos, tracers.box.box);
+    tracers.box.valid = finite && tracers.Count() > 0;
     *ms += timer.Lap();
     return finite;
 }

@@ -2,20 +2,24 @@
 // Advection (SPEC §2 step 6): x += u dt for vortons and tracers; Euler or explicit midpoint.
 #pragma once
 
-#include "core/simulation_impl.h"
+#include "core/particle_sets.h"
+#include "core/timer.h"
+#include "velocity/velocity_stage.h"
+#include "vorton/settings.h"
 
 namespace vorton::detail {
 
-/// Evaluates velocity and moves vortons and tracers by dt with the selected integrator. Leaves the
-/// velocity used for the move in sim.vel / sim.tracerVel. Physics stages run between the first
-/// evaluation (EvaluateVelocity at the start of the step) and this call.
-void Advect(Simulation::Impl& sim, float dt);
+/// Moves vortons and tracers by dt with the selected integrator (midpoint: evaluates the velocity again at
+/// the predictor positions, the sets' midpoint scratch). Leaves the velocity used for the move in the sets'
+/// velocity channels. Physics stages run between the first evaluation (at the start of the step) and this.
+void Advect(const Settings& settings, VelocityContext& vc, StageLog& log, VortonSet& vortons, TracerSet& tracers,
+            float dt);
 
-/// The two halves of Euler advection: vortons, and tracers with their bounding box (for the next grid
-/// fit); AdvectTracers returns true when every position written is finite and adds its time to *ms.
-/// Simulation::Step runs the tracers' half alongside the vorton stages.
-void AdvectVortons(Simulation::Impl& sim, float dt);
-bool AdvectTracers(Simulation::Impl& sim, float dt, double* ms);
+/// The two halves of Euler advection: vortons, and tracers with their bounding box (tracers.box, for the
+/// next grid fit); AdvectTracers returns true when every position written is finite and adds its time to
+/// *ms. The step runs the tracers' half alongside the vorton stages.
+void AdvectVortons(VortonSet& vortons, float dt, StageLog& log);
+bool AdvectTracers(TracerSet& tracers, float dt, double* ms);
 
 /// out = x + u * s over all items (parallel, fixed chunks); true when every value written is finite. With
 /// `box`, also the bounding box of the values written (lo xyz, hi xyz).

@@ -6,7 +6,7 @@
 //                gives a stream, not puffs
 //   randomness:  U = Uniform01(seed, step, emission index, stream)   (src/core/rng.h)
 // Everything is a pure function of the emitter state and the step, so the emitted particles are the same
-// for any thread count. Kill by age compacts all per-particle arrays stably (ids = emission order).
+// for any thread count. Kill by age compacts every channel of the set stably (ids = emission order).
 #include "particles/emitters.h"
 
 #include <algorithm>
@@ -16,7 +16,7 @@
 
 #include "core/parallel.h"
 #include "core/rng.h"
-#include "core/simulation_impl.h"
+#include "core/particle_sets.h"
 
 namespace vorton {
 
@@ -200,61 +200,6 @@ Vec3 SampleVector(Vec3 value, Vec3 spread, const Birth& b, std::uint64_t seed, s
     return b.t * v.x + b.r * v.y + b.a * v.z;
 }
 
-// Stable in-place compaction by runs of survivors (the oldest particles die first and sit at the front, so
-// the survivors form long runs: one block move each instead of a branch per element).
-template <class T>
-void CompactVector(std::vector<T>& v, const std::vector<std::uint8_t>& dead) {
-    if (v.empty()) return;
-    const std::size_t n = dead.size();
-    std::size_t w = 0, i = 0;
-    while (i < n) {
-        while (i < n && dead[i]) ++i;
-        const std::size_t start = i;
-        while (i < n && !dead[i]) ++i;
-        if (start != w)
-            std::copy(v.begin() + std::ptrdiff_t(start), v.begin() + std::ptrdiff_t(i),
-                      v.begin() + std::ptrdiff_t(w));
-        w += i - start;
-    }
-    v.resize(w);
-}
-
-void CompactVec3(Vec3Array& a, const std::vector<std::uint8_t>& dead) {
-    CompactVector(a.x, dead);
-    CompactVector(a.y, dead);
-    CompactVector(a.z, dead);
-}
-
-// Every per-vorton array of Simulation::Impl (keep in sync with simulation_impl.h). The jerk history is
-// restarted by the caller instead.
-void CompactVortons(Simulation::Impl& s, const std::vector<std::uint8_t>& dead) {
-    CompactVec3(s.pos, dead);
-    CompactVec3(s.vort, dead);
-    CompactVec3(s.vel, dead);
-    CompactVector(s.radius, dead);
-    CompactVector(s.temperature, dead);
-    CompactVector(s.fuel, dead);
-    CompactVector(s.flame, dead);
-    CompactVector(s.vortonAge, dead);
-    CompactVector(s.vortonLifetime, dead);
-    // The heat PSE's per-vorton rounding residual follows the ids too (empty = restart from zero).
-    std::vector<float>& residual = s.physics.heatResidual;
-    if (residual.size() == dead.size())
-        CompactVector(residual, dead);
-    else
-        residual.clear();
-}
-
-// Every per-tracer array. The tracer scalars are not moved: SampleTracerScalars, which runs right after
-// this stage, resizes and overwrites them all.
-void CompactTracers(Simulation::Impl& s, const std::vector<std::uint8_t>& dead) {
-    s.tracerBox.valid = false;
-    CompactVec3(s.tracerPos, dead);
-    CompactVec3(s.tracerVel, dead);
-    CompactVector(s.tracerAge, dead);
-    CompactVector(s.tracerLifetime, dead);
-}
-
 // age += dt in parallel; marks particles whose age reached a positive lifetime. Returns true if any died.
 bool AgeAndMark(std::vector<float>& age, const std::vector<float>& lifetime, float dt,
                 std::vector<std::uint8_t>* dead) {
@@ -269,17 +214,10 @@ bool AgeAndMark(std::vector<float>& age, const std::vector<float>& lifetime, flo
     return std::find(dead->begin(), dead->end(), std::uint8_t(1)) != dead->end();
 }
 
-void EmitTracers(Simulation::Impl& s, const EmitterState& em, std::size_t count, float dt) {
-    s.tracerBox.valid = false;
+void EmitTracers(TracerSet& t, const EmitterState& em, std::uint64_t step, std::size_t count, float dt) {
     const EmitterDesc& d = em.desc;
-    const std::size_t base = s.tracerPos.size();
-    const std::size_t n = base + count;
-    s.tracerPos.resize(n);
-    s.tracerVel.resize(n);
-    s.tracerAge.resize(n);
-    s.tracerLifetime.resize(n);
+    const std::size_t base = t.Append(count);  // channels the emitter does not set keep their fill values
     const Frame frame = RingFrame(d.axis);
-    const std::uint64_t step = s.step;
     ParallelChunks(count, kParticleChunk, [&](std::size_t b, std::size_t e) {
         for (std::size_t j = b; j < e; ++j) {
             const std::uint64_t index = em.emitted + j;
@@ -287,37 +225,20 @@ void EmitTracers(Simulation::Impl& s, const EmitterState& em, std::size_t count,
             const float tau =
                 dt * ((float(count - j) - Uniform01(d.seed, step, index, kBirth)) / float(count));
             const Vec3 v = SampleVector(d.velocity, d.velocitySpread, birth, d.seed, step, index, kVel0);
-            s.tracerPos.set(base + j, birth.position + v * tau);
-            s.tracerVel.set(base + j, v);
-            s.tracerAge[base + j] = tau;
-            s.tracerLifetime[base + j] = d.maxAge;
+            t.pos.set(base + j, birth.position + v * tau);
+            t.vel.set(base + j, v);
+            t.age[base + j] = tau;
+            t.lifetime[base + j] = d.maxAge;
         }
     });
 }
 
-void EmitVortons(Simulation::Impl& s, const EmitterState& em, std::size_t count, float dt) {
+void EmitVortons(const Settings& set, VortonSet& vs, const EmitterState& em, std::uint64_t step, std::size_t count,
+                 float dt) {
     const EmitterDesc& d = em.desc;
-    const Settings& set = s.settings;
-    const std::size_t base = s.pos.size();
-    const std::size_t n = base + count;
-    s.pos.resize(n);
-    s.vort.resize(n);
-    s.vel.resize(n);
-    s.radius.resize(n);
-    s.vortonAge.resize(n);
-    s.vortonLifetime.resize(n);
-    if (set.heat) s.temperature.resize(n);
-    std::vector<float>& residual = s.physics.heatResidual;
-    if (!residual.empty() && residual.size() == base)
-        residual.resize(n, 0.0f);  // a new vorton has no rounding residual yet
-    else
-        residual.clear();
-    if (set.combustion) {
-        s.fuel.resize(n);
-        s.flame.resize(n);
-    }
+    const std::size_t base = vs.Append(count);  // a new vorton has no heat rounding residual yet (fill 0)
+    const bool heat = vs.Has(vs.kTemperature), combustion = vs.Has(vs.kFuel);
     const Frame frame = RingFrame(d.axis);
-    const std::uint64_t step = s.step;
     const float t0 = d.temperature > 0.0f ? d.temperature : set.ambientTemperature;
     ParallelChunks(count, kParticleChunk, [&](std::size_t b, std::size_t e) {
         for (std::size_t j = b; j < e; ++j) {
@@ -327,21 +248,18 @@ void EmitVortons(Simulation::Impl& s, const EmitterState& em, std::size_t count,
             const float tau =
                 dt * ((float(count - j) - Uniform01(d.seed, step, index, kBirth)) / float(count));
             const Vec3 v = SampleVector(d.velocity, d.velocitySpread, birth, d.seed, step, index, kVel0);
-            s.pos.set(i, birth.position + v * tau);
-            s.vel.set(i, v);
-            s.vort.set(i, SampleVector(d.vorticity, d.vorticitySpread, birth, d.seed, step, index, kVort0));
-            s.radius[i] = d.radius;
-            s.vortonAge[i] = tau;
-            s.vortonLifetime[i] = d.maxAge;
-            if (set.heat)
-                s.temperature[i] =
-                    t0 + d.temperatureSpread * UniformSigned(d.seed, step, index, kTemperature);
-            if (set.combustion) {
+            vs.pos.set(i, birth.position + v * tau);
+            vs.vel.set(i, v);
+            vs.vort.set(i, SampleVector(d.vorticity, d.vorticitySpread, birth, d.seed, step, index, kVort0));
+            vs.radius[i] = d.radius;
+            vs.age[i] = tau;
+            vs.lifetime[i] = d.maxAge;
+            if (heat) vs.temperature[i] = t0 + d.temperatureSpread * UniformSigned(d.seed, step, index, kTemperature);
+            if (combustion) {
                 const float fuel = d.fuel + d.fuelSpread * UniformSigned(d.seed, step, index, kFuel);
                 const float flame = d.flame + d.flameSpread * UniformSigned(d.seed, step, index, kFlame);
-                s.fuel[i] = fuel;
-                s.flame[i] =
-                    std::min(flame, 1.0f - fuel);  // only guards round-off: Validate bounds the sum by 1
+                vs.fuel[i] = fuel;
+                vs.flame[i] = std::min(flame, 1.0f - fuel);  // only guards round-off: Validate bounds the sum by 1
             }
         }
     });
@@ -349,100 +267,51 @@ void EmitVortons(Simulation::Impl& s, const EmitterState& em, std::size_t count,
 
 }  // namespace
 
-void EnsureAgeChannels(Simulation::Impl& s) {
-    if (s.hasAges) return;
-    s.hasAges = true;
-    s.vortonAge.assign(s.pos.size(), 0.0f);
-    s.vortonLifetime.assign(s.pos.size(), 0.0f);
-    s.tracerAge.assign(s.tracerPos.size(), 0.0f);
-    s.tracerLifetime.assign(s.tracerPos.size(), 0.0f);
-}
-
-void AppendAges(Simulation::Impl& s, std::size_t vortons, std::size_t tracers) {
-    if (!s.hasAges) return;
-    s.vortonAge.resize(s.vortonAge.size() + vortons, 0.0f);
-    s.vortonLifetime.resize(s.vortonLifetime.size() + vortons, 0.0f);
-    s.tracerAge.resize(s.tracerAge.size() + tracers, 0.0f);
-    s.tracerLifetime.resize(s.tracerLifetime.size() + tracers, 0.0f);
-}
-
-void EmitAndKill(Simulation::Impl& s, float dt, bool* capacityReached) {
-    if (!s.hasAges) return;  // no emitter was ever added: nothing ages, nothing dies
+void EmitAndKill(const Settings& settings, std::uint64_t step, double time, EmitterList& emitters,
+                 VortonSet& vortons, TracerSet& tracers, float dt, bool* capacityReached) {
+    if (!vortons.HasAges()) return;  // no emitter was ever added: nothing ages, nothing dies
     bool changed = false;
-    std::vector<std::uint8_t>& dead = s.killScratch;
-    if (AgeAndMark(s.vortonAge, s.vortonLifetime, dt, &dead)) {
-        CompactVortons(s, dead);
+    std::vector<std::uint8_t>& dead = emitters.dead;
+    if (AgeAndMark(vortons.age, vortons.lifetime, dt, &dead)) {
+        vortons.Compact(dead);
         changed = true;
     }
-    if (AgeAndMark(s.tracerAge, s.tracerLifetime, dt, &dead)) {
-        CompactTracers(s, dead);
+    if (AgeAndMark(tracers.age, tracers.lifetime, dt, &dead)) {
+        tracers.Compact(dead);
         changed = true;
     }
     // Without a capacity the 2^30 particles that 32-bit indices address are the limit: a huge rate * dt
     // (any finite dt is accepted) must neither overflow the conversion below nor allocate without bound.
     constexpr std::size_t kUnlimited = std::size_t(1) << 30;
-    for (EmitterState& em : s.emitters) {
+    for (EmitterState& em : emitters.items) {
         const EmitterDesc& d = em.desc;
-        if (d.period > 0.0f && std::fmod(s.time, double(d.period)) >= double(d.duty) * d.period)
+        if (d.period > 0.0f && std::fmod(time, double(d.period)) >= double(d.duty) * d.period)
             continue;  // off phase
         em.carry += double(d.rate) * double(dt);
         const double whole = std::floor(em.carry);
         em.carry -= whole;
         if (!(whole >= 1.0)) continue;
-        const bool vortons = d.type == EmitterType::Vorton;
-        const std::size_t have = vortons ? s.pos.size() : s.tracerPos.size();
-        const std::size_t cap = vortons ? s.settings.maxVortons : s.settings.maxTracers;
+        const bool isVorton = d.type == EmitterType::Vorton;
+        const std::size_t have = isVorton ? vortons.Count() : tracers.Count();
+        const std::size_t cap = isVorton ? settings.maxVortons : settings.maxTracers;
         const std::size_t limit = cap == 0 ? kUnlimited : cap;
         const std::size_t room = have < limit ? limit - have : 0;
         const std::size_t count = whole < double(room) ? std::size_t(whole) : room;
         // A full simulation stops the emitter (the excess is dropped, not banked) until kills free room.
         if (double(count) < whole) *capacityReached = true;
         if (count == 0) continue;
-        if (vortons)
-            EmitVortons(s, em, count, dt);
+        if (isVorton)
+            EmitVortons(settings, vortons, em, step, count, dt);
         else
-            EmitTracers(s, em, count, dt);
+            EmitTracers(tracers, em, step, count, dt);
         em.emitted += count;
         changed = true;
     }
-    if (changed) s.histCount = 0;  // the jerk history refers to other particles now
+    // The vortons' own changes restarted their jerk history already; a change of the tracers alone restarts
+    // it too (as this stage always did).
+    if (changed) vortons.historyCount = 0;
 }
 
 }  // namespace detail
-
-// --- Simulation members of the emitter API --------------------------------------------------------------
-
-Status Simulation::AddEmitter(const EmitterDesc& desc, EmitterHandle* handle) {
-    Impl& s = *mImpl;
-    Status st = Validate(desc);
-    if (!st.ok()) return st;
-    detail::EnsureAgeChannels(s);
-    detail::EmitterState em;
-    em.id = s.nextEmitterId++;
-    em.desc = desc;
-    s.emitters.push_back(em);
-    if (handle) handle->id = em.id;
-    return {};
-}
-
-Status Simulation::RemoveEmitter(EmitterHandle handle) {
-    Impl& s = *mImpl;
-    for (auto it = s.emitters.begin(); it != s.emitters.end(); ++it)
-        if (it->id == handle.id) {
-            s.emitters.erase(it);  // order of the others is kept (they run in insertion order)
-            return {};
-        }
-    return Status::Invalid("emitter handle " + std::to_string(handle.id) + ": no such emitter");
-}
-
-std::size_t Simulation::EmitterCount() const {
-    return mImpl->emitters.size();
-}
-Span<const float> Simulation::VortonAges() const {
-    return {mImpl->vortonAge.data(), mImpl->vortonAge.size()};
-}
-Span<const float> Simulation::TracerAges() const {
-    return {mImpl->tracerAge.data(), mImpl->tracerAge.size()};
-}
 
 }  // namespace vorton

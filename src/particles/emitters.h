@@ -6,8 +6,9 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/particle_sets.h"
 #include "vorton/emitter.h"
-#include "vorton/simulation.h"
+#include "vorton/settings.h"
 
 namespace vorton::detail {
 
@@ -19,16 +20,18 @@ struct EmitterState {
     std::uint64_t emitted = 0;  ///< Particles emitted so far = the next emission index (RNG key).
 };
 
-/// Allocates the age channels (age 0, lifetime 0 = never dies) for all current particles; a no-op when
-/// they exist. Called when the first emitter is added (pay for what you use).
-void EnsureAgeChannels(Simulation::Impl& sim);
-
-/// Appends age 0 / lifetime 0 for `count` newly added vortons or tracers, when the age channels exist.
-void AppendAges(Simulation::Impl& sim, std::size_t vortons, std::size_t tracers);
+/// The emitters of a simulation in the order they were added (the order they run), and the kill scratch.
+struct EmitterList {
+    std::vector<EmitterState> items;
+    std::uint32_t nextId = 1;
+    std::vector<std::uint8_t> dead;  ///< Per-particle "dies this step" flags.
+};
 
 /// The stage: ages += dt, removes particles whose age reached their lifetime, then runs every emitter
 /// in the order they were added. Sets *capacityReached when settings.maxVortons / maxTracers stopped
-/// an emitter this step. Runs inside the simulation's arena. `time` is the time at the step's start.
-void EmitAndKill(Simulation::Impl& sim, float dt, bool* capacityReached);
+/// an emitter this step. Runs inside the simulation's arena. `time` is the time at the step's start,
+/// `step` its index (the random key). A no-op until an emitter was added (the age channels exist).
+void EmitAndKill(const Settings& settings, std::uint64_t step, double time, EmitterList& emitters,
+                 VortonSet& vortons, TracerSet& tracers, float dt, bool* capacityReached);
 
 }  // namespace vorton::detail

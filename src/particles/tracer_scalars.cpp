@@ -19,7 +19,6 @@
 
 #include "core/finite.h"
 #include "core/parallel.h"
-#include "core/simulation_impl.h"
 
 namespace vorton::detail {
 
@@ -50,38 +49,27 @@ bool HasTracerScalars(const Settings& s) {
     return s.heat || s.combustion;
 }
 
-void AppendAmbientTracerScalars(Simulation::Impl& s, std::size_t count) {
-    if (s.settings.heat)
-        s.tracerTemperature.resize(s.tracerTemperature.size() + count, s.settings.ambientTemperature);
-    if (s.settings.combustion) {
-        s.tracerFuel.resize(s.tracerFuel.size() + count, 0.0f);
-        s.tracerFlame.resize(s.tracerFlame.size() + count, 0.0f);
-        s.tracerSmoke.resize(s.tracerSmoke.size() + count, 0.0f);
-    }
-}
-
-void SampleTracerScalars(Simulation::Impl& s) {
-    const Settings& set = s.settings;
+void SampleTracerScalars(const Settings& set, const VortonSet& vs, TracerSet& ts, TracerScalarGrid& g,
+                         StageLog& log) {
     if (!HasTracerScalars(set)) return;
     const bool heat = set.heat, comb = set.combustion;
     const float t0 = set.ambientTemperature;
-    const std::size_t nt = s.tracerPos.size(), nv = s.pos.size();
-    if (heat) s.tracerTemperature.resize(nt);
+    const std::size_t nt = ts.Count(), nv = vs.Count();
+    if (heat) ts.temperature.resize(nt);
     if (comb) {
-        s.tracerFuel.resize(nt);
-        s.tracerFlame.resize(nt);
-        s.tracerSmoke.resize(nt);
+        ts.fuel.resize(nt);
+        ts.flame.resize(nt);
+        ts.smoke.resize(nt);
     }
     if (nt == 0) return;
-    TracerScalarGrid& g = s.tracerScalarGrid;
     const int channels = comb ? 5 : 2;
 
     // Grid around the vortons (about one cell per 8 vortons, robust to outliers, margin of one radius). An
     // axis on which the vortons have no extent gets one cell of two radii, so the blobs keep a volume.
     bool haveGrid = nv > 0;
     if (haveGrid) {
-        const float rmax = *std::max_element(s.radius.begin(), s.radius.end());
-        g.grid = FitGrid(s.pos, nullptr, std::max<std::size_t>(nv / 8, 1), rmax);
+        const float rmax = *std::max_element(vs.radius.begin(), vs.radius.end());
+        g.grid = FitGrid(vs.pos, nullptr, std::max<std::size_t>(nv / 8, 1), rmax);
         for (int a = 0; a < 3; ++a)
             if (g.grid.Collapsed(a)) {
                 g.grid.min[a] -= rmax;
@@ -92,18 +80,18 @@ void SampleTracerScalars(Simulation::Impl& s) {
         for (int c = 0; c < channels; ++c) g.values[c].resize(nv);
         ParallelChunks(nv, kParticleChunk, [&](std::size_t b, std::size_t e) {
             for (std::size_t p = b; p < e; ++p) {
-                const float r = s.radius[p];
-                const float v = g.grid.Contains(s.pos.get(p)) ? kFourThirdsPi * r * r * r : 0.0f;
+                const float r = vs.radius[p];
+                const float v = g.grid.Contains(vs.pos.get(p)) ? kFourThirdsPi * r * r * r : 0.0f;
                 g.values[kVolume][p] = v;
-                g.values[kTemperature][p] = heat ? v * (s.temperature[p] - t0) : 0.0f;
+                g.values[kTemperature][p] = heat ? v * (vs.temperature[p] - t0) : 0.0f;
                 if (comb) {
-                    g.values[kFuel][p] = v * s.fuel[p];
-                    g.values[kFlame][p] = v * s.flame[p];
-                    g.values[kSmoke][p] = v * std::max(0.0f, 1.0f - s.fuel[p] - s.flame[p]);
+                    g.values[kFuel][p] = v * vs.fuel[p];
+                    g.values[kFlame][p] = v * vs.flame[p];
+                    g.values[kSmoke][p] = v * std::max(0.0f, 1.0f - vs.fuel[p] - vs.flame[p]);
                 }
             }
         });
-        SplatChannels(g, s.pos, channels);
+        SplatChannels(g, vs.pos, channels);
         // s_n = S_n / max(W_n, V_cell / 2), packed 4 per node (temperature excess, fuel, flame, smoke; 0 for a
         // channel the scene lacks) for the vectorised sampler.
         const float fullVolume = 0.5f * g.grid.cell[0] * g.grid.cell[1] * g.grid.cell[2];
@@ -119,8 +107,8 @@ void SampleTracerScalars(Simulation::Impl& s) {
     }
 
     // Interpolation at the tracers (ambient outside the grid, and everywhere without vortons).
-    float* out[4] = {heat ? s.tracerTemperature.data() : nullptr, comb ? s.tracerFuel.data() : nullptr,
-                     comb ? s.tracerFlame.data() : nullptr, comb ? s.tracerSmoke.data() : nullptr};
+    float* out[4] = {heat ? ts.temperature.data() : nullptr, comb ? ts.fuel.data() : nullptr,
+                     comb ? ts.flame.data() : nullptr, comb ? ts.smoke.data() : nullptr};
     if (!haveGrid) {
         for (int c = 0; c < 4; ++c)
             if (out[c]) std::fill(out[c], out[c] + nt, c == 0 ? t0 : 0.0f);
@@ -128,20 +116,10 @@ void SampleTracerScalars(Simulation::Impl& s) {
     }
     // The finiteness of the values is checked as they are written (the emit stage then skips the scan).
     auto leaf = [&](std::size_t b, std::size_t e) {
-        return InterpolateChannels(g.grid, g.packed, comb ? 4 : 1, s.tracerPos, b, e, out, t0);
+        return InterpolateChannels(g.grid, g.packed, comb ? 4 : 1, ts.pos, b, e, out, t0);
     };
     const bool finite = ReduceHalving<bool>(0, nt, 8192, leaf, [](bool l, bool r) { return l && r; });
-    if (finite) s.verifiedFinite |= kCheckScalars;
+    if (finite) log.verifiedFinite |= kCheckScalars;
 }
 
 }  // namespace vorton::detail
-
-namespace vorton {
-
-TracerScalarSpans Simulation::TracerScalars() const {
-    const Impl& s = *mImpl;
-    auto span = [](const std::vector<float>& v) { return Span<const float>(v.data(), v.size()); };
-    return {span(s.tracerTemperature), span(s.tracerFuel), span(s.tracerFlame), span(s.tracerSmoke)};
-}
-
-}  // namespace vorton

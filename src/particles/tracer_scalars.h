@@ -7,8 +7,10 @@
 #include <cstddef>
 #include <vector>
 
+#include "core/particle_sets.h"
+#include "core/timer.h"
 #include "grid/uniform_grid.h"
-#include "vorton/simulation.h"
+#include "vorton/settings.h"
 
 namespace vorton::detail {
 
@@ -26,11 +28,11 @@ struct TracerScalarGrid {
 /// True when the settings enable any tracer scalar channel.
 bool HasTracerScalars(const Settings& s);
 
-/// Appends ambient values (T0, no fuel/flame/smoke) for `count` new tracers to the existing channels.
-void AppendAmbientTracerScalars(Simulation::Impl& sim, std::size_t count);
-
-/// Splats the vorton scalars and samples them at every tracer; resizes the channels to the tracer count.
-/// A no-op when no channel exists. Deterministic for any thread count (even/odd z-slab splat).
-void SampleTracerScalars(Simulation::Impl& sim);
+/// Splats the vorton scalars and samples them at every tracer into the tracers' scalar channels (sized to
+/// the tracer count; ambient values, the fills, for tracers added since). A no-op when no channel exists.
+/// Deterministic for any thread count (even/odd z-slab splat). Adds kCheckScalars to log.verifiedFinite
+/// when every value written is finite.
+void SampleTracerScalars(const Settings& settings, const VortonSet& vortons, TracerSet& tracers,
+                         TracerScalarGrid& g, StageLog& log);
 
 }  // namespace vorton::detail

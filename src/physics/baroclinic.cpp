@@ -65,27 +65,23 @@ void NodeGradient(const UniformGrid& g, PhysicsScratch& ps) {
 
 }  // namespace
 
-void BuoyancyForceIntegral(const Simulation::Impl& sim, double out[3]) {
+void BuoyancyForceIntegral(const Settings& s, const VortonSet& vs, double out[3]) {
     out[0] = out[1] = out[2] = 0.0;
-    if (sim.temperature.size() != sim.pos.size()) return;
-    const Settings& s = sim.settings;
+    if (vs.temperature.size() != vs.pos.size()) return;
     double m = 0.0;
-    for (std::size_t i = 0; i < sim.pos.size(); ++i) {
-        const double r = sim.radius[i];
-        m += double(DensityDeviation(sim.temperature[i], s.ambientDensity, s.ambientTemperature)) * kFourThirdsPi * r * r * r;
+    for (std::size_t i = 0; i < vs.pos.size(); ++i) {
+        const double r = vs.radius[i];
+        m += double(DensityDeviation(vs.temperature[i], s.ambientDensity, s.ambientTemperature)) * kFourThirdsPi * r * r * r;
     }
     for (int a = 0; a < 3; ++a) out[a] = double(s.buoyancyGain) * double(s.gravity[a]) * m / double(s.ambientDensity);
 }
 
-void Baroclinic(Simulation::Impl& sim, float dt) {
-    const std::size_t n = sim.pos.size();
-    if (n == 0 || sim.temperature.size() != n) return;
-    const Settings& s = sim.settings;
-    const UniformGrid& g = sim.velocity.grid;
+void Baroclinic(const Settings& s, const UniformGrid& g, VortonSet& vs, PhysicsScratch& ps, float dt) {
+    const std::size_t n = vs.pos.size();
+    if (n == 0 || vs.temperature.size() != n) return;
     if (g.NodeCount() < 2) return;  // every vorton at one point: no gradient
-    PhysicsScratch& ps = sim.physics;
     // Cell volume; a collapsed axis counts with the vorton spacing as thickness.
-    const float rmax = *std::max_element(sim.radius.begin(), sim.radius.end());
+    const float rmax = *std::max_element(vs.radius.begin(), vs.radius.end());
     const double spacing = std::cbrt(kFourThirdsPi) * rmax;
     double cellVolume = 1.0;
     for (int a = 0; a < 3; ++a) cellVolume *= g.Collapsed(a) ? spacing : double(g.cell[a]);
@@ -94,19 +90,19 @@ void Baroclinic(Simulation::Impl& sim, float dt) {
     ps.splatValue.resize(n);
     ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
         for (std::size_t i = b; i < e; ++i) {
-            const float r = sim.radius[i];
+            const float r = vs.radius[i];
             const float v = float(kFourThirdsPi) * r * r * r;
-            ps.splatValue[i] = g.Contains(sim.pos.get(i)) ? DensityDeviation(sim.temperature[i], rho0, t0) * v * invCell : 0.0f;
+            ps.splatValue[i] = g.Contains(vs.pos.get(i)) ? DensityDeviation(vs.temperature[i], rho0, t0) * v * invCell : 0.0f;
         }
     });
-    SplatSlabs(g, sim.pos, ps);
+    SplatSlabs(g, vs.pos, ps);
     NodeGradient(g, ps);
     // d omega = dt gain (grad rho x g) / rho0 at the vortons.
     const float scale = dt * s.buoyancyGain / rho0;
     const Vec3 grav = s.gravity;
     ParallelChunks(n, kParticleChunk, [&](std::size_t b, std::size_t e) {
         for (std::size_t i = b; i < e; ++i) {
-            const Vec3 x = sim.pos.get(i);
+            const Vec3 x = vs.pos.get(i);
             if (!g.Contains(x)) continue;
             const Stencil st = g.StencilAt(x);
             Vec3 grad{0, 0, 0};
@@ -116,7 +112,7 @@ void Baroclinic(Simulation::Impl& sim, float dt) {
                 grad.y += w * ps.gradRho[1][st.index[c]];
                 grad.z += w * ps.gradRho[2][st.index[c]];
             }
-            sim.vort.add(i, Cross(grad, grav) * scale);
+            vs.vort.add(i, Cross(grad, grav) * scale);
         }
     });
 }

@@ -8,7 +8,10 @@
 
 #include <vector>
 
-#include "core/simulation_impl.h"
+#include "core/particle_sets.h"
+#include "grid/uniform_grid.h"
+#include "physics/physics_scratch.h"
+#include "vorton/settings.h"
 
 namespace vorton::detail {
 
@@ -18,11 +21,11 @@ inline float DensityDeviation(float temperature, float rho0, float t0) { return 
 /// Integrated buoyancy force per unit ambient density, gain g Sum rho'_p V_p / rho0 (m^4/s^2): the exact
 /// rate of change of the linear impulse I = 1/2 Sum x cross alpha under the baroclinic term (SPEC §6).
 /// Summed in double, serially in id order (tests and diagnostics). Zero without heat.
-void BuoyancyForceIntegral(const Simulation::Impl& sim, double out[3]);
+void BuoyancyForceIntegral(const Settings& settings, const VortonSet& vortons, double out[3]);
 
 /// The stage: splat rho' V / V_cell to the nodes of this step's grid (even/odd z-slab phases), central
 /// differences for grad rho (one-sided at the faces), trilinear interpolation to the vortons, explicit
-/// update of sim.vort. Vortons outside the grid (outliers) neither contribute nor receive.
-void Baroclinic(Simulation::Impl& sim, float dt);
+/// update of their vorticity. Vortons outside the grid (outliers) neither contribute nor receive.
+void Baroclinic(const Settings& settings, const UniformGrid& grid, VortonSet& vortons, PhysicsScratch& ps, float dt);
 
 }  // namespace vorton::detail

@@ -38,17 +38,17 @@ Reactants React(Reactants in, const CombustionSettings& k, float dt) {
     return out;
 }
 
-void Combust(Simulation::Impl& sim, float dt) {
-    const std::size_t n = sim.pos.size();
-    if (n == 0 || sim.fuel.size() != n || sim.flame.size() != n || sim.temperature.size() != n) return;
-    const CombustionSettings& k = sim.settings.combustionConstants;
+void Combust(const Settings& settings, VortonSet& vs, float dt) {
+    const std::size_t n = vs.pos.size();
+    if (n == 0 || vs.fuel.size() != n || vs.flame.size() != n || vs.temperature.size() != n) return;
+    const CombustionSettings& k = settings.combustionConstants;
     ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
         for (std::size_t i = b; i < e; ++i) {
-            if (sim.fuel[i] == 0.0f && sim.flame[i] == 0.0f) continue;  // nothing to react (exact no-op)
-            const Reactants r = React({sim.fuel[i], sim.flame[i], sim.temperature[i]}, k, dt);
-            sim.fuel[i] = r.fuel;
-            sim.flame[i] = r.flame;
-            sim.temperature[i] = r.temperature;
+            if (vs.fuel[i] == 0.0f && vs.flame[i] == 0.0f) continue;  // nothing to react (exact no-op)
+            const Reactants r = React({vs.fuel[i], vs.flame[i], vs.temperature[i]}, k, dt);
+            vs.fuel[i] = r.fuel;
+            vs.flame[i] = r.flame;
+            vs.temperature[i] = r.temperature;
         }
     });
 }

@@ -7,7 +7,8 @@
 // Independent of gravity (the reference skipped it when g = 0). See combustion.cpp.
 #pragma once
 
-#include "core/simulation_impl.h"
+#include "core/particle_sets.h"
+#include "vorton/settings.h"
 
 namespace vorton::detail {
 
@@ -23,6 +24,6 @@ struct Reactants {
 Reactants React(Reactants in, const CombustionSettings& k, float dt);
 
 /// The stage over all vortons (parallel over fixed chunks; each vorton writes only itself).
-void Combust(Simulation::Impl& sim, float dt);
+void Combust(const Settings& settings, VortonSet& vortons, float dt);
 
 }  // namespace vorton::detail

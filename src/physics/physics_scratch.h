@@ -45,9 +45,6 @@ struct PhysicsScratch {
     PsePartition pse;
     float pseSigma = 0.0f;                 ///< Core width sigma of the last PSE (m).
     int pseSubsteps = 0;                   ///< Sub-steps of the last PSE (explicit stability).
-    /// Heat PSE: per-vorton rounding residual of T (K), carried to the next step (compensated summation),
-    /// because T is stored absolute in float (ulp 3e-5 K at 300 K) and small exchanges would round away.
-    std::vector<float> heatResidual;
     // Baroclinic: density deviation rho' on the grid nodes and its gradient.
     std::vector<float> density, gradRho[3];
     std::vector<float> splatValue;

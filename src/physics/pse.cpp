@@ -231,16 +231,16 @@ double PseMass(double c) {
 constexpr double kPseMaxSubsteps = 1024;
 
 // Snapshot of positions and volumes in sorted order.
-void SnapshotGeometry(const Simulation::Impl& sim, PsePartition* p) {
+void SnapshotGeometry(const VortonSet& vs, PsePartition* p) {
     const std::size_t n = p->order.size();
     for (auto* v : {&p->x, &p->y, &p->z, &p->vol}) v->resize(n);
     ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
         for (std::size_t s = b; s < e; ++s) {
             const std::uint32_t id = p->order[s];
-            p->x[s] = sim.pos.x[id];
-            p->y[s] = sim.pos.y[id];
-            p->z[s] = sim.pos.z[id];
-            const float r = sim.radius[id];
+            p->x[s] = vs.pos.x[id];
+            p->y[s] = vs.pos.y[id];
+            p->z[s] = vs.pos.z[id];
+            const float r = vs.radius[id];
             p->vol[s] = float(4.0 / 3.0 * kPi) * r * r * r;
         }
     });
@@ -251,9 +251,8 @@ void SnapshotGeometry(const Simulation::Impl& sim, PsePartition* p) {
 // and added to the next exchange (Fast2Sum, exact since |T| >> |dT|), so heat that a float at 300 K cannot
 // hold is not lost systematically in the cold tails.
 template <int C>
-void DiffuseChannels(Simulation::Impl& sim, float dt, float diff, std::vector<float>* const* fields,
+void DiffuseChannels(PhysicsScratch& ps, float dt, float diff, std::vector<float>* const* fields,
                      std::vector<float>* residual) {
-    PhysicsScratch& ps = sim.physics;
     PsePartition& p = ps.pse;
     const std::size_t n = p.order.size();
     const float sigma = ps.pseSigma;
@@ -315,11 +314,10 @@ void DiffuseChannels(Simulation::Impl& sim, float dt, float diff, std::vector<fl
     ps.pseSubsteps = sub;
 }
 
-void Prepare(Simulation::Impl& sim) {
-    PhysicsScratch& ps = sim.physics;
-    ps.pseSigma = PseSigma(sim.radius);
-    BuildPsePartition(sim.pos, kPseCutoff * ps.pseSigma, &ps.pse);
-    SnapshotGeometry(sim, &ps.pse);
+void Prepare(const VortonSet& vs, PhysicsScratch& ps) {
+    ps.pseSigma = PseSigma(vs.radius);
+    BuildPsePartition(vs.pos, kPseCutoff * ps.pseSigma, &ps.pse);
+    SnapshotGeometry(vs, &ps.pse);
 }
 
 }  // namespace
@@ -391,24 +389,24 @@ void BuildPsePartition(const Vec3Array& pos, float cell, PsePartition* p) {
     p->cellStart.push_back(std::uint32_t(n));
 }
 
-void DiffuseVorticity(Simulation::Impl& sim, float dt) {
-    const float nu = sim.settings.viscosity;
-    if (!(nu > 0.0f) || sim.pos.size() == 0) return;
-    Prepare(sim);
-    std::vector<float>* fields[3] = {&sim.vort.x, &sim.vort.y, &sim.vort.z};
-    DiffuseChannels<3>(sim, dt, nu, fields, nullptr);
+void DiffuseVorticity(const Settings& settings, VortonSet& vs, PhysicsScratch& ps, float dt) {
+    const float nu = settings.viscosity;
+    if (!(nu > 0.0f) || vs.pos.size() == 0) return;
+    Prepare(vs, ps);
+    std::vector<float>* fields[3] = {&vs.vort.x, &vs.vort.y, &vs.vort.z};
+    DiffuseChannels<3>(ps, dt, nu, fields, nullptr);
 }
 
-void DiffuseHeat(Simulation::Impl& sim, float dt, bool reusePartition) {
-    const float kappa = sim.settings.diffusivity;
-    if (!sim.settings.heat || !(kappa > 0.0f) || sim.pos.size() == 0) return;
-    if (!reusePartition || sim.physics.pse.order.size() != sim.pos.size()) Prepare(sim);
-    std::vector<float>* fields[1] = {&sim.temperature};
+void DiffuseHeat(const Settings& settings, VortonSet& vs, PhysicsScratch& ps, float dt, bool reusePartition) {
+    const float kappa = settings.diffusivity;
+    if (!settings.heat || !(kappa > 0.0f) || vs.pos.size() == 0) return;
+    if (!reusePartition || ps.pse.order.size() != vs.pos.size()) Prepare(vs, ps);
+    std::vector<float>* fields[1] = {&vs.temperature};
     // The residuals follow vorton ids; after vortons were added or removed they restart from zero (a
     // stale residual would only move < 1 ulp of heat between vortons).
-    std::vector<float>& res = sim.physics.heatResidual;
-    if (res.size() != sim.pos.size()) res.assign(sim.pos.size(), 0.0f);
-    DiffuseChannels<1>(sim, dt, kappa, fields, &res);
+    std::vector<float>& res = vs.heatResidual;
+    if (res.size() != vs.pos.size()) res.assign(vs.pos.size(), 0.0f);
+    DiffuseChannels<1>(ps, dt, kappa, fields, &res);
 }
 
 }  // namespace vorton::detail

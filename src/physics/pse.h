@@ -10,7 +10,9 @@
 #include <cstddef>
 #include <vector>
 
-#include "core/simulation_impl.h"
+#include "core/particle_sets.h"
+#include "physics/physics_scratch.h"
+#include "vorton/settings.h"
 
 namespace vorton::detail {
 
@@ -34,9 +36,10 @@ double PseSecondMoment(double cutoff);
 void BuildPsePartition(const Vec3Array& pos, float cell, PsePartition* p);
 
 /// PSE of the vorticity with Settings::viscosity (no-op when 0). Builds the partition.
-void DiffuseVorticity(Simulation::Impl& sim, float dt);
-/// PSE of the temperature with Settings::diffusivity (no-op without heat or with kappa = 0). Reuses the
-/// partition of DiffuseVorticity when `reusePartition` (same positions, same step).
-void DiffuseHeat(Simulation::Impl& sim, float dt, bool reusePartition);
+void DiffuseVorticity(const Settings& settings, VortonSet& vortons, PhysicsScratch& ps, float dt);
+/// PSE of the temperature with Settings::diffusivity (no-op without heat or with kappa = 0), carrying the
+/// vortons' heat residual channel. Reuses the partition of DiffuseVorticity when `reusePartition` (same
+/// positions, same step).
+void DiffuseHeat(const Settings& settings, VortonSet& vortons, PhysicsScratch& ps, float dt, bool reusePartition);
 
 }  // namespace vorton::detail

@@ -120,24 +120,22 @@ void KernelStretchRate(const SourceSet& src, const Vec3Array& svort, const std::
     });
 }
 
-void Stretch(Simulation::Impl& sim, float dt) {
-    const std::size_t n = sim.pos.size();
-    PhysicsScratch& ps = sim.physics;
+void Stretch(const Settings& settings, VelocityContext& vc, VortonSet& vs, PhysicsScratch& ps, float dt) {
+    const std::size_t n = vs.pos.size();
     ps.stretchCapped = 0;
     if (n == 0) return;
-    VelocityContext& vc = sim.velocity;
     ps.strength.resize(n);
     ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
         for (std::size_t i = b; i < e; ++i) {
-            const float r = sim.radius[i];
+            const float r = vs.radius[i];
             ps.strength[i] = r * r * r * (1.0f / 3.0f);  // V / (4 pi), as in BuildSources
         }
     });
-    const bool analytic = sim.settings.velocityMethod == VelocityMethod::DirectVortons || !vc.hasNodeVelocity ||
+    const bool analytic = settings.velocityMethod == VelocityMethod::DirectVortons || !vc.hasNodeVelocity ||
                           vc.sources.size() != n;
     if (analytic) {
         // The sources were built this step from the same positions and vorticity.
-        KernelStretchRate(vc.sources, sim.vort, ps.strength, sim.pos, sim.vort, &ps.stretchRate);
+        KernelStretchRate(vc.sources, vs.vort, ps.strength, vs.pos, vs.vort, &ps.stretchRate);
     } else {
         NodeJacobian(vc.velocityGrid, vc.nodeVelocity, vc.nodeJacobian);
         vc.hasNodeJacobian = true;
@@ -146,13 +144,13 @@ void Stretch(Simulation::Impl& sim, float dt) {
         ParallelChunks(n, kParticleChunk, [&](std::size_t b, std::size_t e) {
             float jac[9];
             for (std::size_t i = b; i < e; ++i) {
-                const Vec3 x = sim.pos.get(i);
+                const Vec3 x = vs.pos.get(i);
                 if (!vc.velocityGrid.Contains(x)) {
                     ps.outsideFlag[i] = 1;
                     continue;
                 }
                 InterpolateJacobian(vc.velocityGrid, vc.nodeJacobian, x, jac);
-                ps.stretchRate.set(i, StretchRate(jac, sim.vort.get(i)));
+                ps.stretchRate.set(i, StretchRate(jac, vs.vort.get(i)));
             }
         });
         ps.outside.clear();
@@ -163,22 +161,22 @@ void Stretch(Simulation::Impl& sim, float dt) {
             ps.outsidePos.resize(m);
             ps.outsideVort.resize(m);
             for (std::size_t o = 0; o < m; ++o) {
-                ps.outsidePos.set(o, sim.pos.get(ps.outside[o]));
-                ps.outsideVort.set(o, sim.vort.get(ps.outside[o]));
+                ps.outsidePos.set(o, vs.pos.get(ps.outside[o]));
+                ps.outsideVort.set(o, vs.vort.get(ps.outside[o]));
             }
-            KernelStretchRate(vc.sources, sim.vort, ps.strength, ps.outsidePos, ps.outsideVort, &ps.outsideRate);
+            KernelStretchRate(vc.sources, vs.vort, ps.strength, ps.outsidePos, ps.outsideVort, &ps.outsideRate);
             for (std::size_t o = 0; o < m; ++o) ps.stretchRate.set(ps.outside[o], ps.outsideRate.get(o));
         }
     }
     // Apply with the cap; the count of capped vortons is a deterministic reduction.
-    const float limit = sim.settings.stretchLimit;
+    const float limit = settings.stretchLimit;
     ps.stretchCapped = ReduceHalving<std::size_t>(
         0, n, 4096,
         [&](std::size_t b, std::size_t e) {
             std::size_t capped = 0;
             for (std::size_t i = b; i < e; ++i) {
                 bool hit = false;
-                sim.vort.set(i, StretchUpdate(sim.vort.get(i), ps.stretchRate.get(i), dt, limit, &hit));
+                vs.vort.set(i, StretchUpdate(vs.vort.get(i), ps.stretchRate.get(i), dt, limit, &hit));
                 capped += hit ? 1 : 0;
             }
             return capped;

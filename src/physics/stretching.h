@@ -9,7 +9,10 @@
 #include <cstddef>
 #include <vector>
 
-#include "core/simulation_impl.h"
+#include "core/particle_sets.h"
+#include "physics/physics_scratch.h"
+#include "velocity/velocity_stage.h"
+#include "vorton/settings.h"
 
 namespace vorton::detail {
 
@@ -34,7 +37,7 @@ void KernelStretchRate(const SourceSet& src, const Vec3Array& svort, const std::
 
 /// The stage: rate from the analytic kernel gradient (direct-vortons) or from the grid Jacobian of the
 /// node velocity (grid methods and tree-vortons; vortons outside the grid use the analytic sum), then
-/// the capped explicit update of sim.vort. Records the count of capped vortons in sim.physics.
-void Stretch(Simulation::Impl& sim, float dt);
+/// the capped explicit update of the vortons' vorticity. Records the count of capped vortons in ps.
+void Stretch(const Settings& settings, VelocityContext& vc, VortonSet& vortons, PhysicsScratch& ps, float dt);
 
 }  // namespace vorton::detail

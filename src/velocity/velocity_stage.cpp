@@ -22,13 +22,13 @@ bool IsGridMethod(VelocityMethod m) {
 
 // PIC regrid (the seed's Figure 5): splat alpha = omega V to the nodes and make one temporary source per
 // node, so that sources and samples coincide and self-influence vanishes.
-void BuildPicSources(const Simulation::Impl& sim, const Vec3Array& vpos, VelocityContext& vc) {
+void BuildPicSources(const VortonSet& vortons, const Vec3Array& vpos, VelocityContext& vc) {
     const UniformGrid& g = vc.grid;
     Vec3Array& alpha = vc.picAlpha;
     alpha.resize(vpos.size());
     for (std::size_t i = 0; i < vpos.size(); ++i) {
-        const float r = sim.radius[i];
-        alpha.set(i, sim.vort.get(i) * (4.18879020478639f * r * r * r));
+        const float r = vortons.radius[i];
+        alpha.set(i, vortons.vort.get(i) * (4.18879020478639f * r * r * r));
     }
     Vec3Array& nodeAlpha = vc.picNodeAlpha;
     nodeAlpha.assign(g.NodeCount(), 0.0f);
@@ -43,17 +43,17 @@ void BuildPicSources(const Simulation::Impl& sim, const Vec3Array& vpos, Velocit
 }
 
 // Evaluates the field of `src` at targets with the method's evaluator (tree or direct).
-void EvaluateAt(Simulation::Impl& sim, const SourceSet& src, bool useTree, const Vec3Array& targets, Vec3Array* u) {
+void EvaluateAt(const Settings& s, VelocityContext& vc, const SourceSet& src, bool useTree, const Vec3Array& targets,
+                Vec3Array* u) {
     if (useTree)
-        TreeVelocity(*sim.velocity.tree, src, sim.settings.theta, targets, u);
+        TreeVelocity(*vc.tree, src, s.theta, targets, u);
     else
         DirectVelocity(src, targets, u);
 }
 
 // Samples the node velocity at particles; those outside the velocity grid are evaluated directly. Returns
 // true when every value written is finite (checked in the sampling pass: no separate scan of the output).
-bool SampleParticles(Simulation::Impl& sim, const Vec3Array& p, Vec3Array* u) {
-    VelocityContext& vc = sim.velocity;
+bool SampleParticles(const Settings& s, VelocityContext& vc, const Vec3Array& p, Vec3Array* u) {
     const std::size_t n = p.size();
     u->resize(n);
     std::vector<std::uint8_t>& outside = vc.outsideFlags;
@@ -78,7 +78,7 @@ bool SampleParticles(Simulation::Impl& sim, const Vec3Array& p, Vec3Array* u) {
     bool finite = !count.nonFinite;
     for (std::size_t o = 0; o < vc.outsideIndex.size(); ++o) {
         // Outliers were summed directly, without the ambient flow the nodes carry: added here.
-        const Vec3 v = vc.scratchVelocity.get(o) + sim.settings.ambientVelocity;
+        const Vec3 v = vc.scratchVelocity.get(o) + s.ambientVelocity;
         u->set(vc.outsideIndex[o], v);
         finite = finite && IsFinite(v);
     }
@@ -94,26 +94,30 @@ void AddAmbient(Vec3 w, Vec3Array* u) {
 
 }  // namespace
 
-bool SampleTracerVelocity(Simulation::Impl& sim, const Vec3Array& tpos, Vec3Array* ut, double* ms) {
+bool SampleTracerVelocity(const Settings& settings, VelocityContext& vc, const Vec3Array& tpos, Vec3Array* ut,
+                          double* ms) {
     PhaseTimer timer;
-    const bool finite = SampleParticles(sim, tpos, ut);
+    const bool finite = SampleParticles(settings, vc, tpos, ut);
     *ms += timer.Lap();
     return finite;
 }
 
-void EvaluateVelocity(Simulation::Impl& sim, const Vec3Array& vpos, const Vec3Array* tpos, Vec3Array* uv,
-                      Vec3Array* ut, bool deferTracers) {
-    const Settings& s = sim.settings;
-    VelocityContext& vc = sim.velocity;
+void EvaluateVelocity(const Settings& s, const VortonSet& vortons, const VelocityTargets& t, VelocityContext& vc,
+                      StageLog& log, bool deferTracers) {
+    const Vec3Array& vpos = t.vortons;
+    const Vec3Array* tpos = t.tracers;
+    Vec3Array* uv = t.vortonVelocity;
+    Vec3Array* ut = t.tracerVelocity;
+    const std::vector<float>& radius = vortons.radius;
     PhaseTimer timer;
     const bool haveTracers = tpos && tpos->size() > 0;
 
     // 1. Grid around vortons and tracers, ~one cell per vorton, margin of one (largest) vorton radius.
-    const float margin = sim.radius.empty() ? 0.0f : *std::max_element(sim.radius.begin(), sim.radius.end());
-    const bool boxKnown = haveTracers && tpos == &sim.tracerPos && sim.tracerBox.valid;
+    const float margin = radius.empty() ? 0.0f : *std::max_element(radius.begin(), radius.end());
+    const bool boxKnown = haveTracers && t.tracerBox && t.tracerBox->valid;
     vc.grid = FitGrid(vpos, haveTracers ? tpos : nullptr, std::max<std::size_t>(vpos.size(), 1), margin,
-                      boxKnown ? sim.tracerBox.box : nullptr);
-    sim.tracerBox.valid = false;  // used once: the next fit follows the next advection
+                      boxKnown ? t.tracerBox->box : nullptr);
+    if (t.tracerBox) t.tracerBox->valid = false;  // used once: the next fit follows the next advection
     vc.velocityGrid = vc.grid;
     vc.grid.NodePositions(&vc.nodePositions);
 
@@ -124,21 +128,21 @@ void EvaluateVelocity(Simulation::Impl& sim, const Vec3Array& vpos, const Vec3Ar
     // Capped at the largest float: a huge grid times a huge L would be inf, which the snapshot of the state
     // refuses (found by fuzzing); the field is the same (the core covers everything either way).
     vc.coreLength = s.mollify > 0.0f ? float(std::min(double(s.mollify) * h, double(std::numeric_limits<float>::max()))) : 0.0f;
-    BuildSources(vpos, sim.vort, sim.radius, vc.coreLength, &vc.sources);
-    sim.times.ms[kPhaseGrid] += timer.Lap();
+    BuildSources(vpos, vortons.vort, radius, vc.coreLength, &vc.sources);
+    log.times.ms[kPhaseGrid] += timer.Lap();
 
     const VelocityMethod m = s.velocityMethod;
     const bool tree = m == VelocityMethod::TreeGrid || m == VelocityMethod::TreeVortons;
     const bool pic = s.regrid == Regrid::Pic && (m == VelocityMethod::DirectGrid || m == VelocityMethod::TreeGrid);
     const SourceSet* src = &vc.sources;
     if (pic) {
-        BuildPicSources(sim, vpos, vc);
+        BuildPicSources(vortons, vpos, vc);
         src = &vc.picSources;
     }
     if (tree) {
         if (!vc.tree) vc.tree = CreateTreeCode();
         BuildTree(*vc.tree, *src, vc.grid, s.leaf);
-        sim.times.ms[kPhaseTree] += timer.Lap();
+        log.times.ms[kPhaseTree] += timer.Lap();
     }
 
     // 3. Node velocity (needed by grid methods, and by every method for tracers and the Jacobian).
@@ -146,12 +150,12 @@ void EvaluateVelocity(Simulation::Impl& sim, const Vec3Array& vpos, const Vec3Ar
     vc.hasNodeJacobian = false;
     if (m == VelocityMethod::Poisson) {
         if (!vc.poisson) vc.poisson = CreatePoissonSolver();
-        vc.poissonReport = PoissonVelocity(*vc.poisson, vpos, sim.vort, sim.radius, vc.sources, vc.grid,
+        vc.poissonReport = PoissonVelocity(*vc.poisson, vpos, vortons.vort, radius, vc.sources, vc.grid,
                                            s.poissonBoundary, s.poissonTolerance, s.poissonMaxCycles,
                                            &vc.velocityGrid, &vc.nodeVelocity);
         vc.hasNodeVelocity = true;
     } else if (IsGridMethod(m) || haveTracers || (s.stretching && m != VelocityMethod::DirectVortons)) {
-        EvaluateAt(sim, *src, tree, vc.nodePositions, &vc.nodeVelocity);
+        EvaluateAt(s, vc, *src, tree, vc.nodePositions, &vc.nodeVelocity);
         vc.hasNodeVelocity = true;
     }
     if (vc.hasNodeVelocity) {
@@ -161,17 +165,17 @@ void EvaluateVelocity(Simulation::Impl& sim, const Vec3Array& vpos, const Vec3Ar
 
     // 4. Velocity at the vortons: evaluated there, or sampled from the grid.
     if (IsGridMethod(m)) {
-        SampleParticles(sim, vpos, uv);
+        SampleParticles(s, vc, vpos, uv);
     } else {
-        EvaluateAt(sim, vc.sources, tree, vpos, uv);
+        EvaluateAt(s, vc, vc.sources, tree, vpos, uv);
         AddAmbient(s.ambientVelocity, uv);
     }
-    sim.times.ms[kPhaseVelocity] += timer.Lap();
+    log.times.ms[kPhaseVelocity] += timer.Lap();
     // 5. Tracers always sample the grid (outside it: direct). Their finiteness is checked here, in the pass.
-    sim.verifiedFinite = 0;
+    log.verifiedFinite = 0;
     if (haveTracers && ut) {
-        if (!deferTracers && SampleTracerVelocity(sim, *tpos, ut, &sim.times.ms[kPhaseVelocity]))
-            sim.verifiedFinite = kCheckTracerVel;
+        if (!deferTracers && SampleTracerVelocity(s, vc, *tpos, ut, &log.times.ms[kPhaseVelocity]))
+            log.verifiedFinite = kCheckTracerVel;
     } else if (ut) {
         ut->resize(0);
     }

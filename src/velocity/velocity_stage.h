@@ -3,21 +3,66 @@
 // selected method at the vortons, at the grid nodes (for tracers and stretching) and at the tracers.
 #pragma once
 
-#include "core/simulation_impl.h"
+#include <cstdint>
+#include <vector>
+
+#include "core/arrays.h"
+#include "core/particle_sets.h"
+#include "core/timer.h"
+#include "grid/uniform_grid.h"
+#include "velocity/kernel.h"
+#include "velocity/poisson.h"
+#include "velocity/treecode.h"
+#include "vorton/settings.h"
 
 namespace vorton::detail {
 
-/// Evaluates the velocity induced by the vortons at positions `vpos` (the vortons, possibly moved by a
-/// predictor step) into *uv, and at tracers `tpos` into *ut (may be null). Updates sim.velocity. With
-/// deferTracers the grid still covers `tpos` but the tracers are not sampled: SampleTracerVelocity does that
-/// later (Simulation::Step runs it alongside the vorton stages).
-void EvaluateVelocity(Simulation::Impl& sim, const Vec3Array& vpos, const Vec3Array* tpos, Vec3Array* uv,
-                      Vec3Array* ut, bool deferTracers = false);
+/// Everything the velocity stage produces in one evaluation and the later stages reuse.
+struct VelocityContext {
+    UniformGrid grid;          ///< Grid fitted this step (partition grid for PSE, sampling grid).
+    UniformGrid velocityGrid;  ///< Grid the node velocity lives on (== grid except Poisson expanded).
+    float coreLength = 0.0f;           ///< Mollified core radius L*h this step (0 when mollify is off).
+    SourceSet sources;
+    SourceSet picSources;      ///< One temporary source per grid node (regrid pic).
+    Vec3Array picAlpha, picNodeAlpha;  ///< Scratch of the PIC splat.
+    SlabBins splatBins;                ///< Scratch of the PIC splat.
+    Vec3Array nodePositions;
+    Vec3Array nodeVelocity;    ///< Valid when hasNodeVelocity.
+    bool hasNodeVelocity = false;
+    PackedField packedVelocity;  ///< nodeVelocity packed for sampling (grid methods, tracers).
+    std::vector<float> nodeJacobian[9];  ///< d u_a / d x_b at nodes (stretching), when computed.
+    bool hasNodeJacobian = false;
+    TreeCodePtr tree;
+    PoissonSolverPtr poisson;
+    PoissonReport poissonReport;
+    Vec3Array scratchTargets, scratchVelocity;
+    std::vector<std::uint32_t> outsideIndex;  ///< Particles outside the grid (evaluated directly).
+    std::vector<std::uint8_t> outsideFlags;   ///< Per particle: 1 = outside the grid (scratch, reused).
+};
+
+/// Where the velocity stage evaluates and writes: the vortons' (or predictor) positions and velocities, and
+/// optionally tracers with the box of their positions when it is known (used once, then cleared).
+struct VelocityTargets {
+    const Vec3Array& vortons;
+    Vec3Array* vortonVelocity;
+    const Vec3Array* tracers = nullptr;
+    Vec3Array* tracerVelocity = nullptr;
+    PositionBox* tracerBox = nullptr;
+};
+
+/// Evaluates the velocity induced by the vortons (their vorticity and radii; at positions t.vortons, the
+/// vortons possibly moved by a predictor step) into *t.vortonVelocity, and at the tracers t.tracers into
+/// *t.tracerVelocity (may be null). Updates vc; adds its phase times to log and sets log.verifiedFinite.
+/// With deferTracers the grid still covers the tracers but they are not sampled: SampleTracerVelocity does
+/// that later (the step runs it alongside the vorton stages).
+void EvaluateVelocity(const Settings& settings, const VortonSet& vortons, const VelocityTargets& t,
+                      VelocityContext& vc, StageLog& log, bool deferTracers = false);
 
 /// Step 5 of EvaluateVelocity: the node velocity of the last evaluation sampled at the tracers `tpos` into
 /// *ut (outside the grid: direct summation), timed as the velocity phase into *ms. Returns true when every
 /// value written is finite. Reads only the velocity context and the tracers, so it may run concurrently
 /// with the vorton stages (stretching, baroclinic, combustion, PSE, heat).
-bool SampleTracerVelocity(Simulation::Impl& sim, const Vec3Array& tpos, Vec3Array* ut, double* ms);
+bool SampleTracerVelocity(const Settings& settings, VelocityContext& vc, const Vec3Array& tpos, Vec3Array* ut,
+                          double* ms);
 
 }  // namespace vorton::detail

@@ -7,7 +7,7 @@
 #include <cstring>
 #include <vector>
 
-#include "core/simulation_impl.h"
+#include "simulation/simulation_impl.h"
 #include "physics/pse.h"
 #include "test_util.h"
 
@@ -71,9 +71,9 @@ void SweepFullSteps(VelocityMethod m, int count, int steps) {
                 << ToString(m) << " threads " << kThreads[o] << " step " << k + 1 << ": " << where;
             const Simulation::Impl& a = ref->GetImpl();
             const Simulation::Impl& b = others[o]->GetImpl();
-            ASSERT_TRUE(SameFloats(a.temperature, b.temperature)) << "temperature, threads " << kThreads[o];
-            ASSERT_TRUE(SameFloats(a.fuel, b.fuel)) << "fuel, threads " << kThreads[o];
-            ASSERT_TRUE(SameFloats(a.flame, b.flame)) << "flame, threads " << kThreads[o];
+            ASSERT_TRUE(SameFloats(a.vortons.temperature, b.vortons.temperature)) << "temperature, threads " << kThreads[o];
+            ASSERT_TRUE(SameFloats(a.vortons.fuel, b.vortons.fuel)) << "fuel, threads " << kThreads[o];
+            ASSERT_TRUE(SameFloats(a.vortons.flame, b.vortons.flame)) << "flame, threads " << kThreads[o];
         }
     }
     std::printf("%s all physics: %zu vortons, final hash %016llx\n", ToString(m), ref->VortonCount(),
@@ -111,18 +111,18 @@ TEST(PhysicsDeterminism, PseAtSixteenThousandVortons) {
         for (auto& sim : sims) {
             Simulation::Impl& impl = sim->GetImpl();
             impl.arena->execute([&] {
-                DiffuseVorticity(impl, 1.0f / 30.0f);
-                DiffuseHeat(impl, 1.0f / 30.0f, true);
+                DiffuseVorticity(impl.settings, impl.vortons, impl.physics, 1.0f / 30.0f);
+                DiffuseHeat(impl.settings, impl.vortons, impl.physics, 1.0f / 30.0f, true);
             });
         }
         const Simulation::Impl& a = sims[0]->GetImpl();
         ASSERT_GT(a.physics.pse.cellKey.size(), 64u);  // many cells: tasks really share the partition
         for (std::size_t o = 1; o < sims.size(); ++o) {
             const Simulation::Impl& b = sims[o]->GetImpl();
-            ASSERT_TRUE(SameFloats(a.vort.x, b.vort.x) && SameFloats(a.vort.y, b.vort.y) && SameFloats(a.vort.z, b.vort.z))
+            ASSERT_TRUE(SameFloats(a.vortons.vort.x, b.vortons.vort.x) && SameFloats(a.vortons.vort.y, b.vortons.vort.y) && SameFloats(a.vortons.vort.z, b.vortons.vort.z))
                 << "vorticity, threads " << kThreads[o] << " pass " << pass;
-            ASSERT_TRUE(SameFloats(a.temperature, b.temperature)) << "temperature, threads " << kThreads[o];
-            ASSERT_TRUE(SameFloats(a.physics.heatResidual, b.physics.heatResidual));
+            ASSERT_TRUE(SameFloats(a.vortons.temperature, b.vortons.temperature)) << "temperature, threads " << kThreads[o];
+            ASSERT_TRUE(SameFloats(a.vortons.heatResidual, b.vortons.heatResidual));
         }
     }
     std::printf("PSE determinism: %zu vortons, %zu cells\n", v.size(), sims[0]->GetImpl().physics.pse.cellKey.size());

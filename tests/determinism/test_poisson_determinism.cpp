@@ -5,7 +5,7 @@
 // chunked residual norms (which decide the cycle count), the boundary treecode, the filter and the curl.
 #include <gtest/gtest.h>
 
-#include "core/simulation_impl.h"
+#include "simulation/simulation_impl.h"
 #include "scene.h"
 #include "test_util.h"
 

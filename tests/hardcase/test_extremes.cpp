@@ -4,8 +4,8 @@
 // step for a finite state and energy <= 2x initial (hardcase.h), and asserts its own property.
 #include <cstring>
 
-#include "core/simulation_impl.h"
-#include "core/substeps.h"
+#include "simulation/simulation_impl.h"
+#include "simulation/substeps.h"
 #include "hardcase.h"
 #include "velocity/velocity_stage.h"
 
@@ -115,7 +115,7 @@ TEST(HardExtremes, TenTimesTheStabilityLimitIsSubStepped) {
     auto probe = test::MakeSim(s, ring);
     Simulation::Impl& impl = probe->GetImpl();
     const detail::SubstepEstimate e = impl.arena->execute([&] {
-        detail::EvaluateVelocity(impl, impl.pos, &impl.tracerPos, &impl.vel, &impl.tracerVel);
+        detail::EvaluateVelocity(impl);
         return detail::EstimateSubsteps(impl, 1.0f);
     });
     const float dt0 = float(std::min(s.substepCfl * e.cell / e.speed, s.substepGradient / e.gradient));

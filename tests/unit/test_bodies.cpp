@@ -12,7 +12,7 @@
 
 #include "bodies/bodies.h"
 #include "bodies/body_geometry.h"
-#include "core/simulation_impl.h"
+#include "simulation/simulation_impl.h"
 #include "scene.h"
 #include "test_util.h"
 
@@ -330,7 +330,7 @@ TEST(Bodies, HeatBookkeeping) {
     const float cp = set.combustionConstants.specificHeat;
     double total = 0;
     for (int k = 0; k < 10; ++k) {
-        const std::vector<float> t0 = sim->GetImpl().temperature;
+        const std::vector<float> t0 = sim->GetImpl().vortons.temperature;
         BodyState b0;
         sim->GetBodyState(h, &b0);
         ASSERT_TRUE(sim->Step(1.0f / 30).ok());
@@ -338,7 +338,7 @@ TEST(Bodies, HeatBookkeeping) {
         BodyImpulse imp;
         sim->GetBodyState(h, &b1);
         sim->GetBodyImpulse(h, &imp);
-        const std::vector<float> t1 = sim->GetImpl().temperature;
+        const std::vector<float> t1 = sim->GetImpl().vortons.temperature;
         const Span<const float> r = sim->VortonRadii();
         double q = 0;
         float hottest = 0;
@@ -415,13 +415,13 @@ TEST(Bodies, BuoyancySamplesVortonDensity) {
     ASSERT_TRUE(sim->Step(1e-4f).ok());  // fits the grid
     BodyDesc b;
     b.radius = 0.2f;
-    const double rho = detail::SampleBodyDensity(sim->GetImpl(), b);
+    const double rho = detail::SampleBodyDensity(detail::BodyStageOf(sim->GetImpl()), b);
     // Expected 1.2 kg/m^3 (rho0 T0 / T); the tent-kernel sum over a lattice of the grid's spacing is a
     // partition of unity up to the lattice/grid offset: a few percent.
     EXPECT_NEAR(rho, 1.2, 0.05);
     Settings noHeat = QuietSettings();
     auto plain = test::MakeSim(noHeat, {});
-    EXPECT_EQ(detail::SampleBodyDensity(plain->GetImpl(), b), 1.0);
+    EXPECT_EQ(detail::SampleBodyDensity(detail::BodyStageOf(plain->GetImpl()), b), 1.0);
 }
 
 TEST(Bodies, KinematicMovesWithItsVelocityFixedStays) {
@@ -536,7 +536,7 @@ TEST(Bodies, TracerContactCandidatesEqualTheFullSweep) {
     b.mode = BodyMode::Fixed;
     ASSERT_TRUE(sim->AddBody(a).ok());
     ASSERT_TRUE(sim->AddBody(b).ok());
-    Simulation::Impl& s = sim->GetImpl();  // the stage's sub-steps by hand, before any step cleared the bodies
+    detail::BodyStage s = detail::BodyStageOf(sim->GetImpl());  // the stage's sub-steps by hand, before any step
     detail::AdvectByBodyFlows(s, 1.0f / 30);
     const float mass = detail::TracerMass(s);
     std::size_t total = 0;

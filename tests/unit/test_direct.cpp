@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "core/simulation_impl.h"
+#include "simulation/simulation_impl.h"
 #include "test_util.h"
 
 using namespace vorton;

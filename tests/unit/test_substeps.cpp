@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Adaptive sub-stepping (Settings::adaptiveSubsteps, src/core/substeps.h): the decision follows the
+// Adaptive sub-stepping (Settings::adaptiveSubsteps, src/simulation/substeps.h): the decision follows the
 // documented limits, a split step equals the same sub-steps taken by hand, bodies report the summed
 // impulse, the cap holds, the result does not depend on the thread count, and the demo turns it on.
 #include <gtest/gtest.h>
@@ -9,8 +9,8 @@
 #include <cstring>
 #include <fstream>
 
-#include "core/simulation_impl.h"
-#include "core/substeps.h"
+#include "simulation/simulation_impl.h"
+#include "simulation/substeps.h"
 #include "test_util.h"
 #include "velocity/velocity_stage.h"
 
@@ -44,7 +44,7 @@ bool SameParticles(const Simulation& a, const Simulation& b) {
 detail::SubstepEstimate Estimate(Simulation& sim, float dt) {
     Simulation::Impl& s = sim.GetImpl();
     return s.arena->execute([&] {
-        detail::EvaluateVelocity(s, s.pos, &s.tracerPos, &s.vel, &s.tracerVel);
+        detail::EvaluateVelocity(s);
         return detail::EstimateSubsteps(s, dt);
     });
 }

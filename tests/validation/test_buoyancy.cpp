@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#include "core/simulation_impl.h"
+#include "simulation/simulation_impl.h"
 #include "physics/baroclinic.h"
 #include "test_util.h"
 
@@ -48,7 +48,7 @@ TEST(Buoyancy, ImpulseBudgetMatchesIntegratedForce) {
         double expected[3] = {0, 0, 0};
         for (int i = 0; i < 30; ++i) {
             double f[3];
-            BuoyancyForceIntegral(sim->GetImpl(), f);
+            BuoyancyForceIntegral(sim->GetSettings(), sim->GetImpl().vortons, f);
             for (int a = 0; a < 3; ++a) expected[a] += f[a] * dt;
             ASSERT_TRUE(sim->Step(dt).ok());
         }

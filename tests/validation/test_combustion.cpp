@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#include "core/simulation_impl.h"
+#include "simulation/simulation_impl.h"
 #include "physics/combustion.h"
 #include "test_util.h"
 
@@ -51,7 +51,7 @@ TEST(Combustion, FuelBurnsMonotonicallyWithAndWithoutGravity) {
         auto sim = test::MakeSim(s, FuelBall(s.ambientTemperature));
         const Simulation::Impl& impl = sim->GetImpl();
         const CombustionSettings& k = s.combustionConstants;
-        std::vector<float> fuel = impl.fuel, flame = impl.flame;
+        std::vector<float> fuel = impl.vortons.fuel, flame = impl.vortons.flame;
         const Diagnostics d0 = sim->ComputeDiagnostics();
         ASSERT_TRUE(d0.hasFuel);
         double released = 0;  // rho0 c_p Sum V dT = rho0 G Sum V dY_f
@@ -59,21 +59,21 @@ TEST(Combustion, FuelBurnsMonotonicallyWithAndWithoutGravity) {
         for (int step = 0; step < 30; ++step) {
             ASSERT_TRUE(sim->Step(1.0f / 30.0f).ok());
             for (std::size_t i = 0; i < fuel.size(); ++i) {
-                ASSERT_LE(impl.fuel[i], fuel[i]) << "fuel must never increase, vorton " << i;
-                ASSERT_GE(impl.fuel[i], 0.0f);
-                ASSERT_GE(impl.flame[i], 0.0f);
-                const float smoke = 1.0f - impl.fuel[i] - impl.flame[i];
+                ASSERT_LE(impl.vortons.fuel[i], fuel[i]) << "fuel must never increase, vorton " << i;
+                ASSERT_GE(impl.vortons.fuel[i], 0.0f);
+                ASSERT_GE(impl.vortons.flame[i], 0.0f);
+                const float smoke = 1.0f - impl.vortons.fuel[i] - impl.vortons.flame[i];
                 const float smokeBefore = 1.0f - fuel[i] - flame[i];
                 ASSERT_GE(smoke, 0.0f);
                 ASSERT_LE(smoke, 1.0f);
                 ASSERT_GE(smoke, smokeBefore) << "smoke must never decrease";
-                worstSum = std::max(worstSum, std::fabs(double(impl.fuel[i]) + impl.flame[i] + smoke - 1.0));
-                const double r = impl.radius[i];
-                released += double(s.ambientDensity) * k.heatOfCombustion * (double(fuel[i]) - impl.fuel[i]) *
+                worstSum = std::max(worstSum, std::fabs(double(impl.vortons.fuel[i]) + impl.vortons.flame[i] + smoke - 1.0));
+                const double r = impl.vortons.radius[i];
+                released += double(s.ambientDensity) * k.heatOfCombustion * (double(fuel[i]) - impl.vortons.fuel[i]) *
                             (4.0 / 3.0 * M_PI * r * r * r);
             }
-            fuel = impl.fuel;
-            flame = impl.flame;
+            fuel = impl.vortons.fuel;
+            flame = impl.vortons.flame;
         }
         const Diagnostics d1 = sim->ComputeDiagnostics();
         EXPECT_LT(d1.fuelMass, 0.9 * d0.fuelMass) << "a 400 K core burns fuel within a second";
@@ -132,12 +132,12 @@ TEST(Combustion, NoFuelNoReaction) {
     }
     const Simulation::Impl& ia = a->GetImpl();
     const Simulation::Impl& ib = b->GetImpl();
-    EXPECT_EQ(ia.temperature, ib.temperature);
-    EXPECT_EQ(ia.vort.x, ib.vort.x);
-    EXPECT_EQ(ia.vort.z, ib.vort.z);
-    for (float f : ia.fuel) EXPECT_EQ(f, 0.0f);
+    EXPECT_EQ(ia.vortons.temperature, ib.vortons.temperature);
+    EXPECT_EQ(ia.vortons.vort.x, ib.vortons.vort.x);
+    EXPECT_EQ(ia.vortons.vort.z, ib.vortons.vort.z);
+    for (float f : ia.vortons.fuel) EXPECT_EQ(f, 0.0f);
     // Pay for what you use: without combustion the fuel/flame channels do not exist.
-    EXPECT_TRUE(ib.fuel.empty());
-    EXPECT_TRUE(ib.flame.empty());
+    EXPECT_TRUE(ib.vortons.fuel.empty());
+    EXPECT_TRUE(ib.vortons.flame.empty());
     EXPECT_EQ(b->LastPhaseTimes().ms[kPhaseCombustion], 0.0);
 }

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <vector>
 
-#include "core/simulation_impl.h"
+#include "simulation/simulation_impl.h"
 #include "physics/pse.h"
 #include "test_util.h"
 
@@ -58,21 +58,21 @@ struct Moments {
 Moments Measure(const Simulation::Impl& s, bool heat) {
     double m0 = 0, m1[3] = {0, 0, 0};
     auto value = [&](std::size_t i) {
-        return heat ? double(s.temperature[i]) - s.settings.ambientTemperature : double(s.vort.z[i]);
+        return heat ? double(s.vortons.temperature[i]) - s.settings.ambientTemperature : double(s.vortons.vort.z[i]);
     };
-    for (std::size_t i = 0; i < s.pos.size(); ++i) {
-        const double r = s.radius[i];
+    for (std::size_t i = 0; i < s.vortons.pos.size(); ++i) {
+        const double r = s.vortons.radius[i];
         const double w = value(i) * 4.0 / 3.0 * kPi * r * r * r;
         m0 += w;
-        for (int a = 0; a < 3; ++a) m1[a] += w * s.pos.get(i)[a];
+        for (int a = 0; a < 3; ++a) m1[a] += w * s.vortons.pos.get(i)[a];
     }
     double m2 = 0;
-    for (std::size_t i = 0; i < s.pos.size(); ++i) {
-        const double r = s.radius[i];
+    for (std::size_t i = 0; i < s.vortons.pos.size(); ++i) {
+        const double r = s.vortons.radius[i];
         const double w = value(i) * 4.0 / 3.0 * kPi * r * r * r;
         double d2 = 0;
         for (int a = 0; a < 3; ++a) {
-            const double d = s.pos.get(i)[a] - m1[a] / m0;
+            const double d = s.vortons.pos.get(i)[a] - m1[a] / m0;
             d2 += d * d;
         }
         m2 += w * d2;
@@ -100,9 +100,9 @@ void RunBlob(bool heat, const char* name) {
     impl.arena->execute([&] {
         for (int i = 0; i < steps; ++i) {
             if (heat)
-                DiffuseHeat(impl, dt, false);
+                DiffuseHeat(impl.settings, impl.vortons, impl.physics, dt, false);
             else
-                DiffuseVorticity(impl, dt);
+                DiffuseVorticity(impl.settings, impl.vortons, impl.physics, dt);
         }
     });
     const double t = steps * double(dt);
@@ -119,14 +119,14 @@ void RunBlob(bool heat, const char* name) {
     // Peak: the largest value against the analytic solution at that vorton.
     std::size_t imax = 0;
     double fmax = -1;
-    for (std::size_t i = 0; i < impl.pos.size(); ++i) {
-        const double f = heat ? double(impl.temperature[i]) - s.ambientTemperature : double(impl.vort.z[i]);
+    for (std::size_t i = 0; i < impl.vortons.pos.size(); ++i) {
+        const double f = heat ? double(impl.vortons.temperature[i]) - s.ambientTemperature : double(impl.vortons.vort.z[i]);
         if (f > fmax) {
             fmax = f;
             imax = i;
         }
     }
-    const double r2 = Dot(impl.pos.get(imax), impl.pos.get(imax));
+    const double r2 = Dot(impl.vortons.pos.get(imax), impl.vortons.pos.get(imax));
     const double analytic = b.peak * std::pow(b.delta0 * b.delta0 / d2, 1.5) * std::exp(-r2 / d2);
     test::ReportValidation(std::string(name) + "_peak", analytic, fmax, 0.03);
     EXPECT_NEAR(fmax / analytic, 1.0, 0.03);
@@ -187,5 +187,5 @@ TEST(Diffusion, DisabledPseCostsNothing) {
     EXPECT_EQ(impl.physics.pse.x.capacity(), 0u);
     EXPECT_EQ(sim->LastPhaseTimes().ms[kPhasePse], 0.0);
     EXPECT_EQ(sim->LastPhaseTimes().ms[kPhaseHeat], 0.0);
-    EXPECT_TRUE(impl.temperature.empty());
+    EXPECT_TRUE(impl.vortons.temperature.empty());
 }

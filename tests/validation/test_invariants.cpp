@@ -7,7 +7,7 @@
 #include <cmath>
 #include <vector>
 
-#include "core/simulation_impl.h"
+#include "simulation/simulation_impl.h"
 #include "test_util.h"
 
 using namespace vorton;
@@ -113,7 +113,7 @@ TEST(Invariants, SingleVortonStaysPutWithAllStagesOn) {
     EXPECT_EQ(sim->VortonVorticity().x[0], v.vorticity.x);
     EXPECT_EQ(sim->VortonVorticity().y[0], v.vorticity.y);
     EXPECT_EQ(sim->VortonVorticity().z[0], v.vorticity.z);
-    EXPECT_EQ(sim->GetImpl().temperature[0], v.temperature);
+    EXPECT_EQ(sim->GetImpl().vortons.temperature[0], v.temperature);
 }
 
 // Pay for what you use (issue 4 item 7): with every physics option off, no physics stage takes time and
@@ -128,10 +128,10 @@ TEST(Invariants, DisabledStagesCostNothingEnabledOnesRun) {
     EXPECT_EQ(ia.physics.stretchRate.x.capacity(), 0u);
     EXPECT_EQ(ia.physics.pse.order.capacity(), 0u);
     EXPECT_EQ(ia.physics.density.capacity(), 0u);
-    EXPECT_EQ(ia.physics.heatResidual.capacity(), 0u);
-    EXPECT_TRUE(ia.temperature.empty());
-    EXPECT_TRUE(ia.fuel.empty());
-    EXPECT_TRUE(ia.flame.empty());
+    EXPECT_EQ(ia.vortons.heatResidual.capacity(), 0u);
+    EXPECT_TRUE(ia.vortons.temperature.empty());
+    EXPECT_TRUE(ia.vortons.fuel.empty());
+    EXPECT_TRUE(ia.vortons.flame.empty());
     const Diagnostics da = a->ComputeDiagnostics();
     EXPECT_FALSE(da.hasHeat);
     EXPECT_FALSE(da.hasFuel);

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "core/simulation_impl.h"
+#include "simulation/simulation_impl.h"
 #include "test_util.h"
 
 using namespace vorton;

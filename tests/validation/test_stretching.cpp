@@ -7,7 +7,7 @@
 #include <cmath>
 #include <vector>
 
-#include "core/simulation_impl.h"
+#include "simulation/simulation_impl.h"
 #include "physics/stretching.h"
 #include "test_util.h"
 #include "velocity/direct.h"
@@ -51,7 +51,7 @@ std::unique_ptr<Simulation> PrescribedFlowSim(float limit, std::vector<VortonDes
     auto sim = test::MakeSim(s, *vortons);
     Simulation::Impl& impl = sim->GetImpl();
     VelocityContext& vc = impl.velocity;
-    vc.grid = FitGrid(impl.pos, nullptr, impl.pos.size(), 0.1f);
+    vc.grid = FitGrid(impl.vortons.pos, nullptr, impl.vortons.pos.size(), 0.1f);
     vc.velocityGrid = vc.grid;
     vc.grid.NodePositions(&vc.nodePositions);
     vc.nodeVelocity.resize(vc.nodePositions.size());
@@ -61,7 +61,7 @@ std::unique_ptr<Simulation> PrescribedFlowSim(float limit, std::vector<VortonDes
                                 float(kA[6] * x.x + kA[7] * x.y + kA[8] * x.z)});
     }
     vc.hasNodeVelocity = true;
-    BuildSources(impl.pos, impl.vort, impl.radius, 0.0f, &vc.sources);
+    BuildSources(impl.vortons.pos, impl.vortons.vort, impl.vortons.radius, 0.0f, &vc.sources);
     return sim;
 }
 
@@ -74,12 +74,12 @@ TEST(Stretching, LinearStrainFlowMatchesTransposeForm) {
     auto sim = PrescribedFlowSim(0.0f, &v);
     Simulation::Impl& impl = sim->GetImpl();
     const float dt = 0.01f;
-    impl.arena->execute([&] { Stretch(impl, dt); });
+    impl.arena->execute([&] { Stretch(impl.settings, impl.velocity, impl.vortons, impl.physics, dt); });
     double worst = 0;
     for (std::size_t i = 0; i < v.size(); ++i) {
         double e[3], m[3];
         TransposeRate(kA, v[i].vorticity, e);
-        const Vec3 w = impl.vort.get(i);
+        const Vec3 w = impl.vortons.vort.get(i);
         for (int a = 0; a < 3; ++a) m[a] = (double(w[a]) - v[i].vorticity[a]) / dt;
         worst = std::max(worst, RelErr(m, e));
     }
@@ -222,10 +222,10 @@ TEST(Stretching, LimitInStagePreventsOverAmplification) {
         std::vector<VortonDesc> v;
         auto sim = PrescribedFlowSim(limit, &v);
         Simulation::Impl& impl = sim->GetImpl();
-        impl.arena->execute([&] { Stretch(impl, dt); });
+        impl.arena->execute([&] { Stretch(impl.settings, impl.velocity, impl.vortons, impl.physics, dt); });
         double maxGrowth = 0;
         for (std::size_t i = 0; i < v.size(); ++i)
-            maxGrowth = std::max(maxGrowth, double(Length(impl.vort.get(i))) / Length(v[i].vorticity));
+            maxGrowth = std::max(maxGrowth, double(Length(impl.vortons.vort.get(i))) / Length(v[i].vorticity));
         if (limit > 0) {
             EXPECT_LE(maxGrowth, 1.5 + 1e-5);
             EXPECT_GT(impl.physics.stretchCapped, v.size() / 2);

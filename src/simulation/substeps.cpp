@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Adaptive sub-stepping estimate (see substeps.h for the limits and their sources).
-#include "core/substeps.h"
+#include "simulation/substeps.h"
 
 #include <algorithm>
 #include <cmath>
@@ -51,7 +51,7 @@ double MaxNodeGradient(const UniformGrid& g, const Vec3Array& u) {
 
 SubstepEstimate EstimateSubsteps(const Simulation::Impl& sim, float dt) {
     SubstepEstimate e;
-    const std::size_t n = sim.pos.size();
+    const std::size_t n = sim.vortons.pos.size();
     if (n == 0) return e;
     const Settings& set = sim.settings;
     const VelocityContext& vc = sim.velocity;
@@ -65,7 +65,7 @@ SubstepEstimate EstimateSubsteps(const Simulation::Impl& sim, float dt) {
             active = true;
         }
     const double core = double(vc.coreLength);
-    auto coreOf = [&](std::size_t i) { return std::max(core, double(sim.radius[i])); };
+    auto coreOf = [&](std::size_t i) { return std::max(core, double(sim.vortons.radius[i])); };
     if (!active) {
         h = ReduceHalving<double>(
             0, n, 4096,
@@ -89,11 +89,11 @@ SubstepEstimate EstimateSubsteps(const Simulation::Impl& sim, float dt) {
         [&](std::size_t b, std::size_t end) {
             Pair r;
             for (std::size_t i = b; i < end; ++i) {
-                const Vec3 u = sim.vel.get(i);
+                const Vec3 u = sim.vortons.vel.get(i);
                 const double ux = double(u.x) - w.x, uy = double(u.y) - w.y, uz = double(u.z) - w.z;
                 r.speed = std::max(r.speed, std::sqrt(ux * ux + uy * uy + uz * uz));
-                const double q = double(sim.radius[i]) / coreOf(i);
-                r.core = std::max(r.core, double(Length(sim.vort.get(i))) * q * q * q);
+                const double q = double(sim.vortons.radius[i]) / coreOf(i);
+                r.core = std::max(r.core, double(Length(sim.vortons.vort.get(i))) * q * q * q);
             }
             return r;
         },

@@ -3,14 +3,16 @@
 //   total vorticity  Sum alpha,            linear impulse  I = 1/2 Sum x cross alpha,
 //   angular impulse  A = 1/3 Sum x cross (x cross alpha),   enstrophy  Sum |omega|^2 V,
 //   energy           E = Sum u . (x cross alpha)  (Saffman, "Vortex Dynamics" §3.2, fluid at rest at infinity).
-#include "core/diagnostics.h"
+#include "simulation/diagnostics.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <string>
 
+#include "core/finite.h"
 #include "core/parallel.h"
 
 namespace vorton::detail {
@@ -24,7 +26,7 @@ struct Sums {
     double enstrophy = 0, energy = 0, weight = 0, maxSpeed = 0;
 };
 
-Sums Combine(const Sums& a, const Sums& b) {
+Sums CombineSums(const Sums& a, const Sums& b) {
     Sums r;
     for (int k = 0; k < 3; ++k) {
         r.w[k] = a.w[k] + b.w[k];
@@ -55,15 +57,15 @@ double MaxSpeed(const Vec3Array& u, std::size_t b, std::size_t e) {
 
 Diagnostics ComputeDiagnostics(const Simulation::Impl& sim) {
     Diagnostics d;
-    const std::size_t n = sim.pos.size();
-    const bool haveVel = sim.vel.size() == n;
+    const std::size_t n = sim.vortons.pos.size();
+    const bool haveVel = sim.vortons.vel.size() == n;
     auto leaf = [&](std::size_t b, std::size_t e) {
         Sums s;
         for (std::size_t i = b; i < e; ++i) {
-            const double r = sim.radius[i];
+            const double r = sim.vortons.radius[i];
             const double v = kFourThirdsPi * r * r * r;
-            const double x[3] = {sim.pos.x[i], sim.pos.y[i], sim.pos.z[i]};
-            const double w[3] = {sim.vort.x[i], sim.vort.y[i], sim.vort.z[i]};
+            const double x[3] = {sim.vortons.pos.x[i], sim.vortons.pos.y[i], sim.vortons.pos.z[i]};
+            const double w[3] = {sim.vortons.vort.x[i], sim.vortons.vort.y[i], sim.vortons.vort.z[i]};
             const double a[3] = {w[0] * v, w[1] * v, w[2] * v};
             double xa[3], xxa[3];
             CrossD(x, a, xa);
@@ -78,14 +80,14 @@ Diagnostics ComputeDiagnostics(const Simulation::Impl& sim) {
             s.weight += wmag;
             s.enstrophy += wmag * wmag * v;
             if (haveVel) {
-                const double u[3] = {sim.vel.x[i], sim.vel.y[i], sim.vel.z[i]};
+                const double u[3] = {sim.vortons.vel.x[i], sim.vortons.vel.y[i], sim.vortons.vel.z[i]};
                 s.energy += u[0] * xa[0] + u[1] * xa[1] + u[2] * xa[2];
                 s.maxSpeed = std::max(s.maxSpeed, std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
             }
         }
         return s;
     };
-    const Sums s = sim.arena->execute([&] { return ReduceHalving<Sums>(0, n, 2048, leaf, Combine); });
+    const Sums s = sim.arena->execute([&] { return ReduceHalving<Sums>(0, n, 2048, leaf, CombineSums); });
     for (int k = 0; k < 3; ++k) {
         d.totalVorticity[k] = s.w[k];
         d.linearImpulse[k] = s.li[k];
@@ -95,10 +97,10 @@ Diagnostics ComputeDiagnostics(const Simulation::Impl& sim) {
     d.enstrophy = s.enstrophy;
     d.energy = s.energy;
     double tmax = 0;
-    if (sim.tracerVel.size() == sim.tracerPos.size() && sim.tracerVel.size() > 0)
+    if (sim.tracers.vel.size() == sim.tracers.pos.size() && sim.tracers.vel.size() > 0)
         tmax = sim.arena->execute([&] {
-            return ReduceHalving<double>(0, sim.tracerVel.size(), 8192,
-                                         [&](std::size_t b, std::size_t e) { return MaxSpeed(sim.tracerVel, b, e); },
+            return ReduceHalving<double>(0, sim.tracers.vel.size(), 8192,
+                                         [&](std::size_t b, std::size_t e) { return MaxSpeed(sim.tracers.vel, b, e); },
                                          [](double a, double b) { return std::max(a, b); });
         });
     d.maxSpeed = std::max(s.maxSpeed, tmax);
@@ -106,8 +108,8 @@ Diagnostics ComputeDiagnostics(const Simulation::Impl& sim) {
     d.jerkRms = sim.jerk.jerkRms;
     d.jerkValid = sim.jerk.jerkValid;
     // Heat content above ambient, peak temperature and fuel mass (only when the channels exist).
-    d.hasHeat = sim.temperature.size() == n && sim.settings.heat;
-    d.hasFuel = sim.fuel.size() == n && sim.settings.combustion;
+    d.hasHeat = sim.vortons.temperature.size() == n && sim.settings.heat;
+    d.hasFuel = sim.vortons.fuel.size() == n && sim.settings.combustion;
     if (d.hasHeat && n > 0) {
         struct H {
             double heat = 0, tmax = 0, fuel = 0;
@@ -118,13 +120,13 @@ Diagnostics ComputeDiagnostics(const Simulation::Impl& sim) {
                 0, n, 2048,
                 [&](std::size_t b, std::size_t e) {
                     H r;
-                    r.tmax = sim.temperature[b];
+                    r.tmax = sim.vortons.temperature[b];
                     for (std::size_t i = b; i < e; ++i) {
-                        const double rr = sim.radius[i];
+                        const double rr = sim.vortons.radius[i];
                         const double v = kFourThirdsPi * rr * rr * rr;
-                        r.heat += (double(sim.temperature[i]) - t0) * v;
-                        r.tmax = std::max(r.tmax, double(sim.temperature[i]));
-                        if (d.hasFuel) r.fuel += double(sim.fuel[i]) * v;
+                        r.heat += (double(sim.vortons.temperature[i]) - t0) * v;
+                        r.tmax = std::max(r.tmax, double(sim.vortons.temperature[i]));
+                        if (d.hasFuel) r.fuel += double(sim.vortons.fuel[i]) * v;
                     }
                     return r;
                 },
@@ -139,11 +141,11 @@ Diagnostics ComputeDiagnostics(const Simulation::Impl& sim) {
 }
 
 void UpdateJerk(Simulation::Impl& sim, float dt) {
-    const std::size_t n = sim.pos.size();
+    const std::size_t n = sim.vortons.pos.size();
     if (!sim.settings.trackJerk) return;
-    if (sim.hist[0].size() != n) sim.histCount = 0;  // particles were added or removed: restart history
+    if (sim.vortons.hist[0].size() != n) sim.vortons.historyCount = 0;  // particles were added or removed: restart history
     sim.jerk.jerkValid = false;
-    if (sim.histCount >= 3 && n > 0) {
+    if (sim.vortons.historyCount >= 3 && n > 0) {
         const double inv = 1.0 / (double(dt) * dt * dt);
         struct J {
             double sum = 0, sum2 = 0;
@@ -156,10 +158,10 @@ void UpdateJerk(Simulation::Impl& sim, float dt) {
                     double m2 = 0;
                     for (int a = 0; a < 3; ++a) {
                         const std::vector<float>* c[4] = {
-                            a == 0 ? &sim.pos.x : a == 1 ? &sim.pos.y : &sim.pos.z,
-                            a == 0 ? &sim.hist[0].x : a == 1 ? &sim.hist[0].y : &sim.hist[0].z,
-                            a == 0 ? &sim.hist[1].x : a == 1 ? &sim.hist[1].y : &sim.hist[1].z,
-                            a == 0 ? &sim.hist[2].x : a == 1 ? &sim.hist[2].y : &sim.hist[2].z};
+                            a == 0 ? &sim.vortons.pos.x : a == 1 ? &sim.vortons.pos.y : &sim.vortons.pos.z,
+                            a == 0 ? &sim.vortons.hist[0].x : a == 1 ? &sim.vortons.hist[0].y : &sim.vortons.hist[0].z,
+                            a == 0 ? &sim.vortons.hist[1].x : a == 1 ? &sim.vortons.hist[1].y : &sim.vortons.hist[1].z,
+                            a == 0 ? &sim.vortons.hist[2].x : a == 1 ? &sim.vortons.hist[2].y : &sim.vortons.hist[2].z};
                         const double d3 = double((*c[0])[i]) - 3.0 * (*c[1])[i] + 3.0 * (*c[2])[i] - (*c[3])[i];
                         m2 += d3 * d3;
                     }
@@ -175,13 +177,13 @@ void UpdateJerk(Simulation::Impl& sim, float dt) {
         sim.jerk.jerkValid = true;
     }
     // Shift history: hist[2] <- hist[1] <- hist[0] <- pos (swap buffers, no allocation after warm-up).
-    std::swap(sim.hist[2], sim.hist[1]);
-    std::swap(sim.hist[1], sim.hist[0]);
-    sim.hist[0].resize(n);
-    std::copy(sim.pos.x.begin(), sim.pos.x.end(), sim.hist[0].x.begin());
-    std::copy(sim.pos.y.begin(), sim.pos.y.end(), sim.hist[0].y.begin());
-    std::copy(sim.pos.z.begin(), sim.pos.z.end(), sim.hist[0].z.begin());
-    sim.histCount = std::min(sim.histCount + 1, 3);
+    std::swap(sim.vortons.hist[2], sim.vortons.hist[1]);
+    std::swap(sim.vortons.hist[1], sim.vortons.hist[0]);
+    sim.vortons.hist[0].resize(n);
+    std::copy(sim.vortons.pos.x.begin(), sim.vortons.pos.x.end(), sim.vortons.hist[0].x.begin());
+    std::copy(sim.vortons.pos.y.begin(), sim.vortons.pos.y.end(), sim.vortons.hist[0].y.begin());
+    std::copy(sim.vortons.pos.z.begin(), sim.vortons.pos.z.end(), sim.vortons.hist[0].z.begin());
+    sim.vortons.historyCount = std::min(sim.vortons.historyCount + 1, 3);
 }
 
 namespace {
@@ -201,51 +203,33 @@ struct Fnv {
     }
 };
 
+// Per particle in id order, the hashed channels of the set in table order (core/particle_sets.h).
+template <class Set>
+void HashParticles(Fnv& f, const Set& set) {
+    const std::size_t n = set.Count();
+    f.Value(std::uint64_t(n));
+    const float* columns[3 * Set::kCount];
+    int k = 0;
+    set.ForEachPresent([&](int, const ChannelInfo& info, ChannelArrays a) {
+        if (!info.hashed || a.size() != n) return;
+        for (int j = 0; j < a.components; ++j) columns[k++] = a.c[j]->data();
+    });
+    for (std::size_t i = 0; i < n; ++i)
+        for (int j = 0; j < k; ++j) f.Value(columns[j][i]);
+}
+
 }  // namespace
 
 std::uint64_t HashState(const Simulation::Impl& sim) {
     Fnv f;
     f.Value(sim.step);
     f.Value(sim.time);
-    const std::uint64_t nv = sim.pos.size(), nt = sim.tracerPos.size();
-    f.Value(nv);
-    for (std::size_t i = 0; i < nv; ++i) {
-        f.Value(sim.pos.x[i]);
-        f.Value(sim.pos.y[i]);
-        f.Value(sim.pos.z[i]);
-        f.Value(sim.vort.x[i]);
-        f.Value(sim.vort.y[i]);
-        f.Value(sim.vort.z[i]);
-        f.Value(sim.radius[i]);
-        if (!sim.temperature.empty()) f.Value(sim.temperature[i]);
-        if (!sim.fuel.empty()) f.Value(sim.fuel[i]);
-        if (!sim.flame.empty()) f.Value(sim.flame[i]);
-        if (!sim.vortonAge.empty()) {
-            f.Value(sim.vortonAge[i]);
-            f.Value(sim.vortonLifetime[i]);
-        }
-    }
-    f.Value(nt);
-    for (std::size_t i = 0; i < nt; ++i) {
-        f.Value(sim.tracerPos.x[i]);
-        f.Value(sim.tracerPos.y[i]);
-        f.Value(sim.tracerPos.z[i]);
-        if (sim.tracerVel.size() == nt) {
-            f.Value(sim.tracerVel.x[i]);
-            f.Value(sim.tracerVel.y[i]);
-            f.Value(sim.tracerVel.z[i]);
-        }
-        if (!sim.tracerAge.empty()) {
-            f.Value(sim.tracerAge[i]);
-            f.Value(sim.tracerLifetime[i]);
-        }
-        for (const std::vector<float>* c : {&sim.tracerTemperature, &sim.tracerFuel, &sim.tracerFlame, &sim.tracerSmoke})
-            if (c->size() == nt) f.Value((*c)[i]);
-    }
+    HashParticles(f, sim.vortons);
+    HashParticles(f, sim.tracers);
     // Emitters: the carry-over and the emission counters decide every future emission (nothing for a
     // simulation without emitters, so its hash is unchanged).
-    if (!sim.emitters.empty()) f.Value(std::uint64_t(sim.emitters.size()));
-    for (const EmitterState& e : sim.emitters) {
+    if (!sim.emitters.items.empty()) f.Value(std::uint64_t(sim.emitters.items.size()));
+    for (const EmitterState& e : sim.emitters.items) {
         f.Value(e.id);
         f.Value(e.carry);
         f.Value(e.emitted);
@@ -267,26 +251,45 @@ std::uint64_t HashState(const Simulation::Impl& sim) {
     return f.h;
 }
 
-std::size_t FirstNonFinite(const std::vector<float>& a) {
-    constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
-    // Branch-free scan of the exponent bits (vectorises), in parallel chunks; the lowest bad index wins
-    // (min is exact, so the answer does not depend on the thread count). Runs after every stage over every
-    // particle, so it must cost next to nothing.
-    const float* data = a.data();
-    auto leaf = [data](std::size_t b, std::size_t e) {
-        std::uint32_t bad = 0;
-        for (std::size_t i = b; i < e; ++i) bad |= NonFiniteBit(data[i]);
-        if (!bad) return kNone;
-        for (std::size_t i = b; i < e; ++i)
-            if (!std::isfinite(data[i])) return i;
-        return kNone;
-    };
-    return ReduceHalving<std::size_t>(0, a.size(), 1 << 15, leaf,
-                                      [](std::size_t l, std::size_t r) { return std::min(l, r); });
+namespace {
+
+bool FiniteBody(const BodyInfo& b) {
+    const BodyDesc& d = b.desc;
+    const Quat& q = d.orientation;
+    return IsFinite(d.position) && IsFinite(d.velocity) && IsFinite(d.angularVelocity) && std::isfinite(q.w) &&
+           std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z) && std::isfinite(d.temperature) &&
+           IsFinite(b.impulse.linear) && IsFinite(b.impulse.angular);
 }
 
-std::size_t FirstNonFinite(const Vec3Array& a) {
-    return std::min({FirstNonFinite(a.x), FirstNonFinite(a.y), FirstNonFinite(a.z)});
+
+template <class Set>
+std::string FirstNonFiniteIn(const Set& set, unsigned group) {
+    std::string found;
+    set.ForEachChannel([&](int, const ChannelInfo& info, ChannelArrays a) {
+        if (!found.empty() || info.check != group) return;
+        std::size_t first = std::numeric_limits<std::size_t>::max();
+        for (int k = 0; k < a.components; ++k) first = std::min(first, FirstNonFinite(*a.c[k]));
+        if (first != std::numeric_limits<std::size_t>::max())
+            found = std::string(Set::kKind) + " " + info.name + " #" + std::to_string(first);
+    });
+    return found;
+}
+
+}  // namespace
+
+std::string FirstNonFiniteItem(const Simulation::Impl& sim, unsigned groups) {
+    // The order of the report when several quantities are non-finite: group by group, vortons first, the
+    // channels of a set in table order; a quantity's index is the lowest over its components.
+    for (unsigned group : {kCheckMotion, kCheckStrength, kCheckTracerPos, kCheckTracerVel, kCheckAges, kCheckScalars}) {
+        if (!(groups & group)) continue;
+        std::string item = FirstNonFiniteIn(sim.vortons, group);
+        if (item.empty()) item = FirstNonFiniteIn(sim.tracers, group);
+        if (!item.empty()) return item;
+    }
+    if (groups & kCheckBodies)
+        for (const BodyInfo& b : sim.bodies)
+            if (!FiniteBody(b)) return "body #" + std::to_string(b.handle.id) + " state";
+    return {};
 }
 
 }  // namespace vorton::detail

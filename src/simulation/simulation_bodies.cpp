@@ -8,7 +8,7 @@
 #include <utility>
 
 #include "bodies/body_geometry.h"
-#include "core/simulation_impl.h"
+#include "simulation/simulation_impl.h"
 #include "vorton/body.h"
 #include "vorton/simulation.h"
 

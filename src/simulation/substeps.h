@@ -18,7 +18,7 @@
 // it is the only gradient a degenerate grid or a direct method without node velocity can see.
 #pragma once
 
-#include "core/simulation_impl.h"
+#include "simulation/simulation_impl.h"
 
 namespace vorton::detail {
 

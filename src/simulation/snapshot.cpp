@@ -4,10 +4,14 @@
 //   header (48 bytes)  magic "VORTSNAP" | u32 version | u32 header size | u64 layout hash |
 //                      u64 settings hash | u64 payload size | u64 checksum
 //   payload            settings (u32 count, u64 bits per field, threads excluded) | clock (step, time) |
-//                      vortons | jerk history | tracers | ages | tracer scalars | emitters | bodies | velocity
+//                      ages present | vorton channels | jerk | tracer channels | emitters | bodies | velocity
+//
+// The particle channels are those of the sets (core/particle_sets.h), in table order, all but scratch: a
+// channel added to a set is saved, restored and validated without a change here, and its name enters the
+// layout hash.
 //
 // Arrays are u64 length + raw IEEE bits, so a restored state is bit-identical. The layout hash is FNV-1a
-// of a description of the layout (section names and the settings field names), so a build whose state has
+// of a description of the layout (section names, channel names and the settings field names), so a build whose state has
 // a different shape rejects the file; the checksum (FNV-1a over header bytes 0..39 and the payload)
 // rejects truncated or corrupted files. Restore parses into a scratch Impl, validates everything (sizes,
 // channels present exactly when the settings enable them, capacities, descriptions, finiteness), and only
@@ -17,13 +21,15 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <algorithm>
 #include <new>
 #include <string>
 #include <vector>
 
 #include "core/finite.h"
-#include "core/snapshot_format.h"
-#include "core/simulation_impl.h"
+#include "simulation/diagnostics.h"
+#include "simulation/simulation_impl.h"
+#include "simulation/snapshot_format.h"
 #include "vorton/snapshot.h"
 
 namespace vorton {
@@ -101,12 +107,21 @@ std::vector<Field> SettingsFields(const Settings& s) {
     return f;
 }
 
+template <class Set>
+std::string ChannelNames(const Set& set) {
+    std::string d;
+    set.ForEachChannel([&](int, const detail::ChannelInfo& info, detail::ChannelArrays) {
+        if (info.kind == detail::ChannelKind::kScratch) return;
+        d += std::string(d.empty() ? "" : ",") + info.name + (info.components == 3 ? "[3]" : "");
+    });
+    return d;
+}
+
 std::string LayoutDescription(const Settings& s) {
-    std::string d = "vorton-snapshot|1|settings";
+    std::string d = "vorton-snapshot|2|settings";
     for (const Field& f : SettingsFields(s)) d += ":" + f.name;
-    d += "|clock:step,time|vortons:pos,vort,vel,radius,temperature,fuel,flame,heatResidual"
-         "|jerk:count,hist0,hist1,hist2,mean,rms,valid|tracers:pos,vel|ages:has,vorton,vortonLife,tracer,tracerLife"
-         "|scalars:temperature,fuel,flame,smoke|emitters:next,id,desc25,carry,emitted"
+    d += "|clock:step,time|ages:has|vortons:" + ChannelNames(detail::VortonSet{}) + "|jerk:count,mean,rms,valid" +
+         "|tracers:" + ChannelNames(detail::TracerSet{}) + "|emitters:next,id,desc25,carry,emitted" +
          "|bodies:next,volume,id,desc20,impulse8,heatTotal|velocity:coreLength";
     return d;
 }
@@ -121,54 +136,54 @@ std::uint64_t SettingsHash(const Settings& s) {
     return h;
 }
 
+// Every channel of a particle set but scratch, in table order (const for the writer).
+template <class Io, class Set>
+void ParticleFields(Io& io, Set& set) {
+    set.ForEachChannel([&](int, const detail::ChannelInfo& info, detail::ChannelArrays a) {
+        if (info.kind == detail::ChannelKind::kScratch) return;
+        for (int k = 0; k < a.components; ++k) io.Floats(*a.c[k]);
+    });
+}
+
 // Everything after the settings. S is Simulation::Impl (const for the writer).
 template <class Io, class S>
 void StateFields(Io& io, S& s) {
     io.U64(s.step);
     io.D(s.time);
-    // Vortons and their channels.
-    io.Arr3(s.pos);
-    io.Arr3(s.vort);
-    io.Arr3(s.vel);
-    io.Floats(s.radius);
-    io.Floats(s.temperature);
-    io.Floats(s.fuel);
-    io.Floats(s.flame);
-    io.Floats(s.physics.heatResidual);
-    // Jerk history and the last jerk.
+    // The particles: presence of the age channels (the others follow the settings), every saved channel.
+    if constexpr (Io::kReading) {
+        bool ages = false;
+        io.B(ages);
+        if (ages) {
+            s.vortons.EnableAges();
+            s.tracers.EnableAges();
+        }
+    } else {
+        io.B(s.vortons.HasAges());
+    }
+    ParticleFields(io, s.vortons);
+    // The jerk history's count and the last jerk.
     if constexpr (Io::kReading) {
         std::uint32_t c;
         io.U32(c);
-        s.histCount = int(c);
+        s.vortons.historyCount = int(std::min<std::uint32_t>(c, 1u << 30));
     } else {
-        io.U32(std::uint32_t(s.histCount));
+        io.U32(std::uint32_t(s.vortons.historyCount));
     }
-    for (auto& h : s.hist) io.Arr3(h);
     io.D(s.jerk.jerkMean);
     io.D(s.jerk.jerkRms);
     io.B(s.jerk.jerkValid);
-    // Tracers, ages, scalars.
-    io.Arr3(s.tracerPos);
-    io.Arr3(s.tracerVel);
-    io.B(s.hasAges);
-    io.Floats(s.vortonAge);
-    io.Floats(s.vortonLifetime);
-    io.Floats(s.tracerAge);
-    io.Floats(s.tracerLifetime);
-    io.Floats(s.tracerTemperature);
-    io.Floats(s.tracerFuel);
-    io.Floats(s.tracerFlame);
-    io.Floats(s.tracerSmoke);
+    ParticleFields(io, s.tracers);
     // Emitters: description, carry-over and emission counter (the RNG key).
-    io.U32(s.nextEmitterId);
+    io.U32(s.emitters.nextId);
     if constexpr (Io::kReading) {
         std::size_t n;
         io.Count(n, 100);
-        s.emitters.resize(n);
+        s.emitters.items.resize(n);
     } else {
-        io.Count(s.emitters.size());
+        io.Count(s.emitters.items.size());
     }
-    for (auto& e : s.emitters) {
+    for (auto& e : s.emitters.items) {
         io.U32(e.id);
         EmitterFields(io, e.desc);
         io.D(e.carry);
@@ -196,41 +211,54 @@ void StateFields(Io& io, S& s) {
 
 Status Bad(const std::string& what) { return Status::Invalid("snapshot: " + what); }
 
+// Channel lengths of a parsed set: a state channel holds one value per particle when present and none when
+// absent; a carry may be stale (any length: its stage restarts it); the history channels hold equal
+// lengths for the valid steps.
+template <class Set>
+Status ValidateChannels(const Set& set) {
+    const std::size_t n = set.Count();
+    std::string bad;
+    int history = 0;
+    std::size_t historyLength = 0;
+    set.ForEachChannel([&](int c, const detail::ChannelInfo& info, detail::ChannelArrays a) {
+        if (!bad.empty() || info.kind == detail::ChannelKind::kScratch) return;
+        const std::string name = std::string(Set::kKind) + " " + info.name;
+        for (int k = 1; k < a.components; ++k)
+            if (a.c[k]->size() != a.size()) bad = name + ": components differ in length";
+        if (!bad.empty()) return;
+        const std::size_t expected = set.Has(c) ? n : 0;
+        if (info.kind == detail::ChannelKind::kState && a.size() != expected)
+            bad = name + ": " + std::to_string(a.size()) + " values, expected " + std::to_string(expected) +
+                  " (the particle count when the settings enable the channel, else none)";
+        if (info.kind == detail::ChannelKind::kHistory) {
+            if (history == 0) historyLength = a.size();
+            if (history < set.historyCount && a.size() != historyLength) bad = name + ": history lengths differ";
+            if (!set.Has(c) && a.size() != 0) bad = name + ": present without settings.trackJerk";
+            ++history;
+        }
+    });
+    if (bad.empty() && (set.historyCount < 0 || set.historyCount > history))
+        bad = std::string(Set::kKind) + " history count " + std::to_string(set.historyCount);
+    return bad.empty() ? Status{} : Bad(bad);
+}
+
 // Sizes, channels, capacities, descriptions and finiteness of a parsed state.
 Status ValidateState(const Simulation::Impl& t) {
     const Settings& set = t.settings;
-    const std::size_t n = t.pos.size(), m = t.tracerPos.size();
-    auto same3 = [](const detail::Vec3Array& a, std::size_t k) {
-        return a.x.size() == k && a.y.size() == k && a.z.size() == k;
-    };
-    if (!same3(t.pos, n) || !same3(t.vort, n) || !same3(t.vel, n) || t.radius.size() != n)
-        return Bad("vorton arrays differ in length");
-    auto channel = [](const std::vector<float>& a, bool on, std::size_t k) { return a.size() == (on ? k : 0); };
-    if (!channel(t.temperature, set.heat, n) || !channel(t.fuel, set.combustion, n) || !channel(t.flame, set.combustion, n))
-        return Bad("vorton channels do not match the settings (heat, combustion)");
-    // The heat residual may be stale (another length): PSE restarts it then, so any length is kept as is.
-    if (t.histCount < 0 || t.histCount > 3) return Bad("jerk history count " + std::to_string(t.histCount));
-    for (int k = 0; k < 3; ++k)
-        if (!same3(t.hist[k], t.hist[k].x.size()) || (k < t.histCount && t.hist[k].size() != t.hist[0].size()))
-            return Bad("jerk history lengths");
-    if (!same3(t.tracerPos, m) || !same3(t.tracerVel, m)) return Bad("tracer arrays differ in length");
-    const std::size_t an = t.hasAges ? n : 0, am = t.hasAges ? m : 0;
-    if (t.vortonAge.size() != an || t.vortonLifetime.size() != an || t.tracerAge.size() != am ||
-        t.tracerLifetime.size() != am)
-        return Bad("age channels do not match the particle counts");
-    if (!channel(t.tracerTemperature, set.heat, m) || !channel(t.tracerFuel, set.combustion, m) ||
-        !channel(t.tracerFlame, set.combustion, m) || !channel(t.tracerSmoke, set.combustion, m))
-        return Bad("tracer scalar channels do not match the settings");
+    const std::size_t n = t.vortons.Count(), m = t.tracers.Count();
+    Status st = ValidateChannels(t.vortons);
+    if (st.ok()) st = ValidateChannels(t.tracers);
+    if (!st.ok()) return st;
     if (set.maxVortons && n > set.maxVortons)
         return Bad(std::to_string(n) + " vortons exceed settings.maxVortons = " + std::to_string(set.maxVortons));
     if (set.maxTracers && m > set.maxTracers)
         return Bad(std::to_string(m) + " tracers exceed settings.maxTracers = " + std::to_string(set.maxTracers));
-    if (!t.emitters.empty() && !t.hasAges) return Bad("emitters without age channels");
+    if (!t.emitters.items.empty() && !t.vortons.HasAges()) return Bad("emitters without age channels");
     std::uint32_t last = 0;
-    for (const detail::EmitterState& e : t.emitters) {
-        if (e.id <= last || e.id >= t.nextEmitterId) return Bad("emitter ids out of order");
+    for (const detail::EmitterState& e : t.emitters.items) {
+        if (e.id <= last || e.id >= t.emitters.nextId) return Bad("emitter ids out of order");
         last = e.id;
-        const Status st = Validate(e.desc);
+        st = Validate(e.desc);
         if (!st.ok()) return Bad("emitter " + std::to_string(e.id) + ": " + st.message);
         if (!(e.carry >= 0.0 && e.carry < 1.0)) return Bad("emitter " + std::to_string(e.id) + " carry " + Num(e.carry));
     }
@@ -238,7 +266,7 @@ Status ValidateState(const Simulation::Impl& t) {
     for (const BodyInfo& b : t.bodies) {
         if (b.handle.id <= last || (t.nextBodyId != 0 && b.handle.id >= t.nextBodyId)) return Bad("body ids out of order");
         last = b.handle.id;
-        const Status st = Validate(b.desc);
+        st = Validate(b.desc);
         if (!st.ok()) return Bad("body " + std::to_string(b.handle.id) + ": " + st.message);
     }
     if (!(std::isfinite(t.time) && std::isfinite(t.tracerVolumeAuto) && std::isfinite(t.velocity.coreLength)))
@@ -252,44 +280,15 @@ template <class T>
 void CopyInto(std::vector<T>& dst, const std::vector<T>& src) {
     dst.assign(src.begin(), src.end());  // keeps the capacity (and the address) when it fits
 }
-void CopyInto(detail::Vec3Array& dst, const detail::Vec3Array& src) {
-    CopyInto(dst.x, src.x);
-    CopyInto(dst.y, src.y);
-    CopyInto(dst.z, src.z);
-}
 template <class T>
 void ReserveFor(std::vector<T>& dst, const std::vector<T>& src) {
     if (dst.capacity() < src.size()) dst.reserve(src.size());
 }
-void ReserveFor(detail::Vec3Array& dst, const detail::Vec3Array& src) {
-    ReserveFor(dst.x, src.x);
-    ReserveFor(dst.y, src.y);
-    ReserveFor(dst.z, src.z);
-}
 
-// Applies op(dst, src) to every array of the state.
+// Applies op(dst, src) to the arrays of the state besides the particle sets: emitters and bodies.
 template <class Op>
 void ForEachArray(Simulation::Impl& d, const Simulation::Impl& t, Op&& op) {
-    op(d.pos, t.pos);
-    op(d.vort, t.vort);
-    op(d.vel, t.vel);
-    op(d.radius, t.radius);
-    op(d.temperature, t.temperature);
-    op(d.fuel, t.fuel);
-    op(d.flame, t.flame);
-    op(d.physics.heatResidual, t.physics.heatResidual);
-    for (int k = 0; k < 3; ++k) op(d.hist[k], t.hist[k]);
-    op(d.tracerPos, t.tracerPos);
-    op(d.tracerVel, t.tracerVel);
-    op(d.vortonAge, t.vortonAge);
-    op(d.vortonLifetime, t.vortonLifetime);
-    op(d.tracerAge, t.tracerAge);
-    op(d.tracerLifetime, t.tracerLifetime);
-    op(d.tracerTemperature, t.tracerTemperature);
-    op(d.tracerFuel, t.tracerFuel);
-    op(d.tracerFlame, t.tracerFlame);
-    op(d.tracerSmoke, t.tracerSmoke);
-    op(d.emitters, t.emitters);
+    op(d.emitters.items, t.emitters.items);
     op(d.bodies, t.bodies);
 }
 
@@ -376,6 +375,8 @@ Status Simulation::RestoreSnapshot(const std::uint8_t* data, std::size_t size) {
     // Parse into a scratch state, validate, then commit.
     Impl t;
     t.settings = s.settings;
+    t.vortons.Configure(t.settings);
+    t.tracers.Configure(t.settings);
     StateFields(r, t);
     if (!r.ok) return Bad("truncated or malformed payload");
     if (r.Remaining() != 0) return Bad("trailing bytes in the payload");
@@ -383,24 +384,26 @@ Status Simulation::RestoreSnapshot(const std::uint8_t* data, std::size_t size) {
     s.arena->execute([&] { st = ValidateState(t); });  // its finiteness scan runs in parallel
     if (!st.ok()) return st;
     try {
+        s.vortons.ReserveFor(t.vortons);
+        s.tracers.ReserveFor(t.tracers);
         ForEachArray(s, t, [](auto& d, const auto& src) { ReserveFor(d, src); });
     } catch (const std::bad_alloc&) {
-        return {StatusCode::CapacityReached, "snapshot: out of memory for " + std::to_string(t.pos.size()) + " vortons and " +
-                                                 std::to_string(t.tracerPos.size()) + " tracers"};
+        return {StatusCode::CapacityReached, "snapshot: out of memory for " + std::to_string(t.vortons.Count()) + " vortons and " +
+                                                 std::to_string(t.tracers.Count()) + " tracers"};
     }
     // Nothing below can fail.
+    s.vortons.AssignFrom(t.vortons);
+    s.tracers.AssignFrom(t.tracers);
     ForEachArray(s, t, [](auto& d, const auto& src) { CopyInto(d, src); });
     s.step = t.step;
     s.time = t.time;
-    s.histCount = t.histCount;
     s.jerk = t.jerk;
-    s.hasAges = t.hasAges;
-    s.nextEmitterId = t.nextEmitterId;
+    s.emitters.nextId = t.emitters.nextId;
     s.nextBodyId = t.nextBodyId;
     s.tracerVolumeAuto = t.tracerVolumeAuto;
     s.velocity.coreLength = t.velocity.coreLength;
-    s.times = PhaseTimes{};
-    s.tracerBox.valid = false;  // not saved: the first fit reads the restored tracers (the same box)
+    s.log.times = PhaseTimes{};
+    // The tracers' box is not saved (AssignFrom cleared it): the first fit reads the restored tracers.
     s.failed = {};
     return {};
 }
