@@ -6,7 +6,8 @@
 //   tracer_collision.cpp tracers projected to the surface, momentum change to the body
 //   body_heat.cpp        conduction between body and touching vortons
 //   body_stage.cpp       the order of the above (StepBodies)
-//   body_store.cpp       the public API (AddBody, RemoveBody, SetBodyState, ...) and validation
+// The public API (AddBody, RemoveBody, SetBodyState, ...) and validation are in
+// src/simulation/simulation_bodies.cpp.
 //
 // Order within the stage (for every body in id order): the pose is advanced first (dynamic: gravity and
 // buoyancy, then x += v dt; kinematic: x += v dt with the host's velocities), the particles advected this

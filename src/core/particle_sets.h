@@ -53,9 +53,12 @@ struct VortonChannels {
     };
 
     Vec3Array pos, vel, vort;
-    std::vector<float> radius, temperature, fuel, flame, age, lifetime, heatResidual;
+    std::vector<float> radius, temperature, fuel, flame, age, lifetime;
+    /// Heat PSE: per-vorton rounding residual of T (K), carried to the next step (compensated summation),
+    /// because T is stored absolute in float (ulp 3e-5 K at 300 K) and small exchanges would round away.
+    std::vector<float> heatResidual;
     Vec3Array hist[3];  ///< Positions after the previous three steps, hist[0] newest (jerk, SPEC §8).
-    Vec3Array midPos;
+    Vec3Array midPos;   ///< Midpoint predictor positions x + u dt / 2.
 
     template <class F>
     void Members(F&& f) {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Byte-level format of snapshots (src/core/snapshot.cpp): little-endian writer and bounds-checked reader
+// Byte-level format of snapshots (src/simulation/snapshot.cpp): little-endian writer and bounds-checked reader
 // driven by one field list per type, so that what is written and what is read can never drift apart.
 #pragma once
 

@@ -19,15 +19,15 @@ namespace vorton::detail {
 
 /// Everything the velocity stage produces in one evaluation and the later stages reuse.
 struct VelocityContext {
-    UniformGrid grid;          ///< Grid fitted this step (partition grid for PSE, sampling grid).
+    UniformGrid grid;  ///< Grid fitted this step (partition grid for PSE, sampling grid).
     UniformGrid velocityGrid;  ///< Grid the node velocity lives on (== grid except Poisson expanded).
-    float coreLength = 0.0f;           ///< Mollified core radius L*h this step (0 when mollify is off).
+    float coreLength = 0.0f;  ///< Mollified core radius L*h this step (0 when mollify is off).
     SourceSet sources;
-    SourceSet picSources;      ///< One temporary source per grid node (regrid pic).
+    SourceSet picSources;  ///< One temporary source per grid node (regrid pic).
     Vec3Array picAlpha, picNodeAlpha;  ///< Scratch of the PIC splat.
-    SlabBins splatBins;                ///< Scratch of the PIC splat.
+    SlabBins splatBins;  ///< Scratch of the PIC splat.
     Vec3Array nodePositions;
-    Vec3Array nodeVelocity;    ///< Valid when hasNodeVelocity.
+    Vec3Array nodeVelocity;  ///< Valid when hasNodeVelocity.
     bool hasNodeVelocity = false;
     PackedField packedVelocity;  ///< nodeVelocity packed for sampling (grid methods, tracers).
     std::vector<float> nodeJacobian[9];  ///< d u_a / d x_b at nodes (stretching), when computed.
@@ -37,7 +37,7 @@ struct VelocityContext {
     PoissonReport poissonReport;
     Vec3Array scratchTargets, scratchVelocity;
     std::vector<std::uint32_t> outsideIndex;  ///< Particles outside the grid (evaluated directly).
-    std::vector<std::uint8_t> outsideFlags;   ///< Per particle: 1 = outside the grid (scratch, reused).
+    std::vector<std::uint8_t> outsideFlags;  ///< Per particle: 1 = outside the grid (scratch, reused).
 };
 
 /// Where the velocity stage evaluates and writes: the vortons' (or predictor) positions and velocities, and
