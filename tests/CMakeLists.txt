@@ -31,5 +31,10 @@ if(TARGET vorton_render AND TARGET unit_test_demo_render)
     target_link_libraries(unit_test_demo_render PRIVATE vorton_render)
 endif()
 
+# Includes point down (docs/architecture.md "Source layout"): a scan of src/, label unit.
+add_test(NAME layout.includes_point_down
+    COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}/src -P ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_includes.cmake)
+set_tests_properties(layout.includes_point_down PROPERTIES LABELS unit)
+
 # The C API test (pure C11, label unit): tests/c_api/.
 add_subdirectory(c_api)
