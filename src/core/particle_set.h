@@ -263,6 +263,20 @@ public:
         historyCount = 0;
     }
 
+    /// Prepares `next` (a set the replacing stage keeps across replacements) to become this set's population
+    /// of m particles: the same channels and fill values, this set's reserved capacity in the channels a
+    /// replacement carries (allocates the first time only), every channel at its fill value. The stage then
+    /// writes the channels whose Info(c).remesh is kWrite (and any other it knows) and calls Replace(next).
+    void MakeReplacement(ParticleSet& next, std::size_t m) const {
+        next.CopyLayout(*this);
+        next.ForEachPresent([&](int, const ChannelInfo& info, ChannelArrays a) {
+            if (info.kind != ChannelKind::kState && info.kind != ChannelKind::kCarry) return;
+            for (int k = 0; k < a.components; ++k)
+                if (a.c[k]->capacity() < std::max(mReserved, m)) a.c[k]->reserve(std::max(mReserved, m));
+        });
+        next.Reset(m);
+    }
+
     /// Swaps the population of `next` (same layout, e.g. built with CopyLayout + Reset + writes) in: every
     /// state channel and an in-step carry of `next` are taken, other carries emptied, the history restarts,
     /// scratch untouched. `next` keeps the old population's storage, so a stage that owns it reuses the

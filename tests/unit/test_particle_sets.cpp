@@ -120,7 +120,17 @@ void ChannelOperations() {
     // Replace (remeshing): a population built in a second set of the same layout is swapped in; the old
     // one is left in the builder (its storage is reused at the next replacement).
     Set next;
-    next.CopyLayout(set);
+    set.MakeReplacement(next, 4);
+    EXPECT_TRUE(next.SameLayout(set));
+    EXPECT_EQ(next.Count(), 4u);
+    next.ForEachPresent([&](int c, const ChannelInfo& info, ChannelArrays a) {
+        if (info.kind != ChannelKind::kState) return;
+        for (int k = 0; k < a.components; ++k) {
+            for (float x : *a.c[k]) {
+                ASSERT_EQ(x, next.Fill(c)) << info.name;
+            }
+        }
+    });
     Fill(next, 4);
     set.historyCount = 2;
     set.Replace(next);
