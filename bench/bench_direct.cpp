@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "bench_common.h"
+#include "core/simd.h"
 #include "core/simulation_impl.h"
 #include "vorton/vorton.h"
 
@@ -20,14 +21,14 @@ void PrintConfiguration() {
             cpu = line.substr(line.find(':') + 2);
             break;
         }
-    std::printf("# vorton-bench %s, compiler %s, build %s, flags -O2/-O3 -ffp-contract=off, target_clones avx512f/avx2/default%s\n",
+    std::printf("# vorton-bench %s, compiler %s, build %s, flags -O2/-O3 -ffp-contract=off, target_clones %s%s\n",
                 "0.1.0", __VERSION__,
 #ifdef NDEBUG
                 "Release",
 #else
                 "Debug",
 #endif
-                "");
+                VORTON_SIMD_CLONES_NAME, "");
     std::printf("# cpu: %s, hardware threads: %u\n", cpu.c_str(), std::thread::hardware_concurrency());
 }
 

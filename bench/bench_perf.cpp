@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "bench_common.h"
+#include "core/simd.h"
 #include "core/simulation_impl.h"
 #include "vorton/vorton.h"
 
@@ -27,7 +28,7 @@ double Now() { return std::chrono::duration<double>(std::chrono::steady_clock::n
 // library is built without FMA contraction, so this is the peak its kernels can reach). GCC vector types
 // keep the accumulators in registers; target_clones picks the widest ISA as for the direct kernel.
 typedef float V16 __attribute__((vector_size(64)));
-__attribute__((target_clones("avx512f", "avx2", "default"))) double PeakLoop(long iterations, float* sink) {
+VORTON_SIMD_CLONES double PeakLoop(long iterations, float* sink) {
     constexpr int kAcc = 16, kLanes = 16;
     V16 x0 = {}, x1, x2, x3, x4, x5, x6, x7, x8, x9, x10, x11, x12, x13, x14, x15;
     for (int l = 0; l < kLanes; ++l) x0[l] = 1.0f + 0.001f * l;

@@ -26,6 +26,7 @@
 #include "bodies/bodies.h"
 #include "bodies/body_geometry.h"
 #include "core/parallel.h"
+#include "core/simd.h"
 
 namespace vorton::detail {
 
@@ -69,7 +70,7 @@ using FlowConstants = BodyFlowConstants;
 
 // Returns 1 when a value written is not finite (checked as it is written: see NonFiniteBit). Cloned per ISA
 // like the velocity kernels (per-lane IEEE operations in the same order: the same bits on every machine).
-__attribute__((target_clones("avx512f", "avx2", "default"))) std::uint32_t FlowRange(
+VORTON_SIMD_CLONES std::uint32_t FlowRange(
     const FlowConstants k, float dt, std::size_t count, float* __restrict px, float* __restrict py,
     float* __restrict pz, float* __restrict vx, float* __restrict vy, float* __restrict vz) {
     std::uint32_t bad = 0;
@@ -99,7 +100,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) std::uint32_t FlowR
 
 // mask[i] bit q: particle i in the sphere (centre[q], reach2[q]): Dot(x - c, x - c) <= reach^2, the same
 // floats as PrepareTracerContacts' test. Vectorised over the particles, one body after the other.
-__attribute__((target_clones("avx512f", "avx2", "default"))) void MaskRange(
+VORTON_SIMD_CLONES void MaskRange(
     const std::vector<Vec3>& centre, const std::vector<float>& reach2, std::size_t count, const float* __restrict px,
     const float* __restrict py, const float* __restrict pz, std::uint8_t* __restrict mask) {
     for (std::size_t i = 0; i < count; ++i) mask[i] = 0;

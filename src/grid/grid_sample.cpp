@@ -9,6 +9,7 @@
 #include "grid/uniform_grid.h"
 
 #include "core/parallel.h"
+#include "core/simd.h"
 
 namespace vorton::detail {
 
@@ -104,7 +105,7 @@ inline __attribute__((always_inline)) void SampleCore16(const GridConstants& k, 
 // Velocity: 16 points -> out*[l] for the inside ones, outside[l] = 1 for the others (l < count). Returns the
 // number of outside points and, in bit 8, whether a value written was not finite (the finiteness check of
 // the sampled velocity, done here while the values are in registers instead of in a pass of its own).
-__attribute__((target_clones("avx512f", "avx2", "default"))) unsigned SampleBlock16(
+VORTON_SIMD_CLONES unsigned SampleBlock16(
     const GridConstants& k, const float* __restrict field, const float* __restrict px, const float* __restrict py,
     const float* __restrict pz, int count, float* __restrict ox, float* __restrict oy, float* __restrict oz,
     std::uint8_t* __restrict outside) {
@@ -156,12 +157,12 @@ inline __attribute__((always_inline)) std::uint32_t ScalarBlock16(
 }
 
 // The two channel counts the tracer scalars use, cloned per ISA (clang does not clone function templates).
-__attribute__((target_clones("avx512f", "avx2", "default"))) std::uint32_t ScalarBlock16x1(
+VORTON_SIMD_CLONES std::uint32_t ScalarBlock16x1(
     const GridConstants& k, const float* __restrict field, const float* __restrict px, const float* __restrict py,
     const float* __restrict pz, int count, float* const* out, float offset0) {
     return ScalarBlock16<1>(k, field, px, py, pz, count, out, offset0);
 }
-__attribute__((target_clones("avx512f", "avx2", "default"))) std::uint32_t ScalarBlock16x4(
+VORTON_SIMD_CLONES std::uint32_t ScalarBlock16x4(
     const GridConstants& k, const float* __restrict field, const float* __restrict px, const float* __restrict py,
     const float* __restrict pz, int count, float* const* out, float offset0) {
     return ScalarBlock16<4>(k, field, px, py, pz, count, out, offset0);

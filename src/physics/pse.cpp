@@ -36,6 +36,7 @@
 #include <cmath>
 
 #include "core/parallel.h"
+#include "core/simd.h"
 
 namespace vorton::detail {
 
@@ -97,14 +98,14 @@ inline __attribute__((always_inline)) void PseBody(const float* __restrict sx, c
         for (int k = 0; k < kLanes; ++k) acc[C][k] = ws[k];
 }
 
-__attribute__((target_clones("avx512f", "avx2", "default"))) void PseBlock3(
+VORTON_SIMD_CLONES void PseBlock3(
     const float* sx, const float* sy, const float* sz, const float* sv, const float* const* sf, std::size_t b,
     std::size_t e, const float* px, const float* py, const float* pz, const float (*pf)[kLanes], float inv2s2,
     float invCut2, float (*acc)[kLanes]) {
     PseBody<3>(sx, sy, sz, sv, sf, b, e, px, py, pz, pf, inv2s2, invCut2, acc);
 }
 
-__attribute__((target_clones("avx512f", "avx2", "default"))) void PseBlock1(
+VORTON_SIMD_CLONES void PseBlock1(
     const float* sx, const float* sy, const float* sz, const float* sv, const float* const* sf, std::size_t b,
     std::size_t e, const float* px, const float* py, const float* pz, const float (*pf)[kLanes], float inv2s2,
     float invCut2, float (*acc)[kLanes]) {
@@ -112,14 +113,14 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void PseBlock1(
 }
 
 // The same with the kernel sum in acc[C] (first sub-step of a PSE only).
-__attribute__((target_clones("avx512f", "avx2", "default"))) void PseBlock3S(
+VORTON_SIMD_CLONES void PseBlock3S(
     const float* sx, const float* sy, const float* sz, const float* sv, const float* const* sf, std::size_t b,
     std::size_t e, const float* px, const float* py, const float* pz, const float (*pf)[kLanes], float inv2s2,
     float invCut2, float (*acc)[kLanes]) {
     PseBody<3, true>(sx, sy, sz, sv, sf, b, e, px, py, pz, pf, inv2s2, invCut2, acc);
 }
 
-__attribute__((target_clones("avx512f", "avx2", "default"))) void PseBlock1S(
+VORTON_SIMD_CLONES void PseBlock1S(
     const float* sx, const float* sy, const float* sz, const float* sv, const float* const* sf, std::size_t b,
     std::size_t e, const float* px, const float* py, const float* pz, const float (*pf)[kLanes], float inv2s2,
     float invCut2, float (*acc)[kLanes]) {

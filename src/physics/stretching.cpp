@@ -27,6 +27,7 @@
 #include <cmath>
 
 #include "core/parallel.h"
+#include "core/simd.h"
 
 namespace vorton::detail {
 
@@ -51,7 +52,7 @@ constexpr int kLanes = 16;
 
 // 16 targets against sources [0, n). Every lane sums the sources in index order, so the bits do not
 // depend on the vector width the clone uses.
-__attribute__((target_clones("avx512f", "avx2", "default"))) void StretchBlock16(
+VORTON_SIMD_CLONES void StretchBlock16(
     const float* __restrict sx, const float* __restrict sy, const float* __restrict sz,
     const float* __restrict swx, const float* __restrict swy, const float* __restrict swz,
     const float* __restrict ss, const float* __restrict srho2, const float* __restrict sinv, std::size_t n,

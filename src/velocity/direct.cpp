@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/parallel.h"
+#include "core/simd.h"
 
 namespace vorton::detail {
 
@@ -43,7 +44,7 @@ constexpr int kLanes = kKernelLanes;
 
 // One block of 16 targets against sources [begin, end). The lane loop (AddSource16) is what the compiler
 // vectorises; the order of the sum over j is the same for every lane width.
-__attribute__((target_clones("avx512f", "avx2", "default"))) void Block16(
+VORTON_SIMD_CLONES void Block16(
     const float* __restrict sx, const float* __restrict sy, const float* __restrict sz, const float* __restrict sax,
     const float* __restrict say, const float* __restrict saz, const float* __restrict srho2,
     const float* __restrict sinv, std::size_t begin, std::size_t end, const float* __restrict px,

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/parallel.h"
+#include "core/simd.h"
 
 namespace vorton::detail {
 
@@ -107,7 +108,7 @@ namespace {
 // All neighbours are of the other colour, so the written elements are never read through the other
 // pointers (w = u - 1, e = u + 1 read only odd offsets; s, n, b, t are other rows): restrict is valid and
 // the strided loop vectorises.
-__attribute__((target_clones("avx512f", "avx2", "default"))) void RowRelax(
+VORTON_SIMD_CLONES void RowRelax(
     const double* __restrict w, const double* __restrict e, const double* __restrict s, const double* __restrict n,
     const double* __restrict b, const double* __restrict t, const double* __restrict f, double* __restrict u,
     int count, double wx, double wy, double wz, double inv) {
@@ -118,7 +119,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void RowRelax(
 }
 
 // The same with over-relaxation: u += omega (GS value - u) (red-black SOR smoothing, Yavneh 1996).
-__attribute__((target_clones("avx512f", "avx2", "default"))) void RowRelaxOver(
+VORTON_SIMD_CLONES void RowRelaxOver(
     const double* __restrict w, const double* __restrict e, const double* __restrict s, const double* __restrict n,
     const double* __restrict b, const double* __restrict t, const double* __restrict f, double* __restrict u,
     int count, double wx, double wy, double wz, double inv, double omega) {
@@ -130,7 +131,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void RowRelaxOver(
 }
 
 // r = f - L u on a row.
-__attribute__((target_clones("avx512f", "avx2", "default"))) void RowResidual(
+VORTON_SIMD_CLONES void RowResidual(
     const double* __restrict c, const double* __restrict w, const double* __restrict e, const double* __restrict s,
     const double* __restrict n, const double* __restrict b, const double* __restrict t, const double* __restrict f,
     double* __restrict r, int len, double wx, double wy, double wz, double diag) {
@@ -140,7 +141,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void RowResidual(
 
 // Sum of squares in 8 fixed lanes (acc[k] += v[i]^2 for i = k mod 8), lanes summed by the caller.
 constexpr int kNormLanes = 8;
-__attribute__((target_clones("avx512f", "avx2", "default"))) void RowSquares(const double* __restrict v, int len,
+VORTON_SIMD_CLONES void RowSquares(const double* __restrict v, int len,
                                                                               double* __restrict acc) {
     int i = 0;
     for (; i + kNormLanes <= len; i += kNormLanes)
@@ -149,19 +150,19 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void RowSquares(con
 }
 
 // out[i] += w * in[i].
-__attribute__((target_clones("avx512f", "avx2", "default"))) void RowAxpy(double w, const double* __restrict in,
+VORTON_SIMD_CLONES void RowAxpy(double w, const double* __restrict in,
                                                                            double* __restrict out, int len) {
     for (int i = 0; i < len; ++i) out[i] += w * in[i];
 }
 
 // u[2m] += 0.5 (c[m] + c[m + 1]) (odd fine nodes of a row, u pointing at the first one).
-__attribute__((target_clones("avx512f", "avx2", "default"))) void RowMidpoints(const double* __restrict c,
+VORTON_SIMD_CLONES void RowMidpoints(const double* __restrict c,
                                                                                 double* __restrict u, int count) {
     for (int m = 0; m < count; ++m) u[2 * m] += 0.5 * (c[m] + c[m + 1]);
 }
 
 // u[2m] += c[m] (even fine nodes, u pointing at the first one).
-__attribute__((target_clones("avx512f", "avx2", "default"))) void RowAxpyStrided(const double* __restrict c,
+VORTON_SIMD_CLONES void RowAxpyStrided(const double* __restrict c,
                                                                                   double* __restrict u, int count) {
     for (int m = 0; m < count; ++m) u[2 * m] += c[m];
 }

@@ -19,6 +19,7 @@
 #include <cmath>
 
 #include "core/parallel.h"
+#include "core/simd.h"
 #include "velocity/multigrid.h"
 #include "velocity/poisson_boundary.h"
 
@@ -53,7 +54,7 @@ Difference DifferenceAt(int i, int n, double h) {
 }
 
 // out[i] = (wa a[i] + wb b[i] + wc c[i]) * scale on a row (vectorised, same order at every width).
-__attribute__((target_clones("avx512f", "avx2", "default"))) void RowDifference(
+VORTON_SIMD_CLONES void RowDifference(
     const double* __restrict a, const double* __restrict b, const double* __restrict c, double wa, double wb,
     double wc, double scale, double* __restrict out, int len) {
     for (int i = 0; i < len; ++i) out[i] = (wa * a[i] + wb * b[i] + wc * c[i]) * scale;
@@ -124,7 +125,7 @@ int GaussianTaps(double t, std::vector<double>* w) {
 }
 
 // out[i] += w * in[i] on a row (vectorised; the same per-element order at every width).
-__attribute__((target_clones("avx512f", "avx2", "default"))) void RowAxpy(float w, const float* __restrict in,
+VORTON_SIMD_CLONES void RowAxpy(float w, const float* __restrict in,
                                                                            float* __restrict out, int len) {
     for (int i = 0; i < len; ++i) out[i] += w * in[i];
 }

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/parallel.h"
+#include "core/simd.h"
 
 namespace vorton::detail {
 
@@ -206,7 +207,7 @@ constexpr int kLanes = 16;  // Targets per SIMD block (a tile holds up to kTile 
 constexpr int kBatch = 64;  // Accepted blocks gathered before one vectorised pass.
 
 // Near field: 16 targets against sorted sources [b, e), the core-consistent Green's function.
-__attribute__((target_clones("avx512f", "avx2", "default"))) void Near16(
+VORTON_SIMD_CLONES void Near16(
     const float* __restrict sx, const float* __restrict sy, const float* __restrict sz, const float* __restrict sax,
     const float* __restrict say, const float* __restrict saz, const float* __restrict srho2,
     const float* __restrict sinv2, const float* __restrict shalf, std::size_t b, std::size_t e,
@@ -240,7 +241,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void Near16(
 }
 
 // Far field: 16 targets against `count` accepted blocks (float records, layout in Build).
-__attribute__((target_clones("avx512f", "avx2", "default"))) void Far16(
+VORTON_SIMD_CLONES void Far16(
     const float* const* __restrict list, int count, const float* __restrict px, const float* __restrict py,
     const float* __restrict pz, float* __restrict ox, float* __restrict oy, float* __restrict oz) {
     float acc[3][kLanes];

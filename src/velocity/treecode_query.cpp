@@ -26,6 +26,7 @@
 #include <oneapi/tbb/task_arena.h>
 
 #include "core/parallel.h"
+#include "core/simd.h"
 #include "velocity/kernel.h"
 #include "velocity/treecode_internal.h"
 
@@ -39,7 +40,7 @@ constexpr std::uint32_t kDirectMax = 8;  // Original leaves: cells with this few
 constexpr int kLanes = kKernelLanes;
 
 // 16 targets against a list of sources (supervortons or vortons): the direct kernel of SPEC §3.
-__attribute__((target_clones("avx512f", "avx2", "default"))) void MonoBlock16(
+VORTON_SIMD_CLONES void MonoBlock16(
     const TreeSource* __restrict L, std::size_t count, const float* __restrict px, const float* __restrict py,
     const float* __restrict pz, float* __restrict ox, float* __restrict oy, float* __restrict oz) {
     Lanes16 acc;
@@ -51,7 +52,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void MonoBlock16(
 
 // 16 targets against dipole-corrected supervortons:
 //   u += k1 (A x s - w) + k3 (D s) x s,   k1 = 1/|s|^3 (1/rho^3 inside the core), k3 = 3/|s|^5 (0 inside).
-__attribute__((target_clones("avx512f", "avx2", "default"))) void DipoleBlock16(
+VORTON_SIMD_CLONES void DipoleBlock16(
     const TreeDipole* __restrict L, std::size_t count, const float* __restrict px, const float* __restrict py,
     const float* __restrict pz, float* __restrict ox, float* __restrict oy, float* __restrict oz) {
     Lanes16 acc;

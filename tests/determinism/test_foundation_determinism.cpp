@@ -4,8 +4,7 @@
 // by the host does not change the bits.
 #include <gtest/gtest.h>
 
-#include <xmmintrin.h>
-
+#include "core/fp_env.h"
 #include "scene.h"
 #include "test_util.h"
 
@@ -57,13 +56,14 @@ TEST(Determinism, HostFlushToZeroDoesNotChangeBits) {
     // (common in games) must get the same bits. Tiny vorticity makes denormals likely.
     const auto ring = test::StandardRing(2000, 0.2f, 1e-36f);
     auto run = [&](bool ftz) {
-        const unsigned saved = _mm_getcsr();
-        if (ftz) _mm_setcsr(saved | 0x8040u);  // FTZ | DAZ, set before the simulation and its arena exist
+        const std::uint64_t saved = detail::ReadFpControl();
+        // FTZ | DAZ (x86-64) or FPCR.FZ (ARM64), set before the simulation and its arena exist.
+        if (ftz) detail::WriteFpControl(saved | detail::kFlushToZeroBits);
         Settings s = test::BasicSettings(VelocityMethod::DirectGrid, 2);
         auto sim = test::MakeSim(s, ring);
         for (int k = 0; k < 3; ++k) sim->Step(0.01f);
         const std::uint64_t h = sim->StateHash();
-        _mm_setcsr(saved);
+        detail::WriteFpControl(saved);
         return h;
     };
     EXPECT_EQ(run(false), run(true));
