@@ -25,6 +25,7 @@
 
 #include "bodies/bodies.h"
 #include "bodies/body_geometry.h"
+#include "core/ieee_math.h"
 #include "core/parallel.h"
 
 namespace vorton::detail {
@@ -60,7 +61,7 @@ double SampleBodyDensity(const Simulation::Impl& sim, const BodyDesc& body) {
     // Kernel widths: the cells of this step's grid; a collapsed axis (or no grid yet) uses the spacing of
     // the largest vortons, as the density grid of the baroclinic stage does.
     const float rmax = *std::max_element(sim.radius.begin(), sim.radius.end());
-    const float spacing = float(std::cbrt(kFourThirdsPi)) * rmax;
+    const float spacing = float(Cbrt(kFourThirdsPi)) * rmax;
     const UniformGrid& g = sim.velocity.grid;
     float h[3];
     for (int a = 0; a < 3; ++a) h[a] = (!g.Collapsed(a) && g.cell[a] > 0.0f) ? g.cell[a] : spacing;

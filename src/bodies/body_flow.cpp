@@ -25,6 +25,7 @@
 
 #include "bodies/bodies.h"
 #include "bodies/body_geometry.h"
+#include "core/ieee_math.h"
 #include "core/parallel.h"
 #include "core/simd.h"
 
@@ -44,7 +45,7 @@ FlowParams Params(const BodyDesc& body, Vec3 ambient) {
     FlowParams p;
     p.c = body.position;
     p.re3 = float(3.0 * BodyVolume(body) / (4.0 * kPi));
-    p.re = std::cbrt(p.re3);
+    p.re = float(Cbrt(p.re3));
     p.spin = body.spin > 0.0f && !(body.angularVelocity == Vec3{0, 0, 0});
     p.strength = BodySpinStrength(body);
     p.relative = body.velocity - ambient;

@@ -16,6 +16,7 @@
 
 #include "bodies/bodies.h"
 #include "bodies/body_geometry.h"
+#include "core/ieee_math.h"
 #include "core/parallel.h"
 
 namespace vorton::detail {
@@ -43,7 +44,7 @@ BodyExchange ExchangeHeat(Simulation::Impl& sim, const BodyDesc& body, float dt)
         return cp * kFourThirdsPi * double(sim.radius[i]) * sim.radius[i] * sim.radius[i];
     };
 
-    double a = 1.0 - std::exp(-double(body.conductivity) * dt);
+    double a = 1.0 - Exp(-double(body.conductivity) * dt);
     if (body.heatCapacity > 0.0f) {
         // Pass 1: capacity of the touching fluid, for the no-crossing limit.
         const BodyExchange touching = ReduceHalving<BodyExchange>(

@@ -49,6 +49,7 @@
 
 #include "bodies/bodies.h"
 #include "bodies/body_geometry.h"
+#include "core/ieee_math.h"
 #include "core/parallel.h"
 #include "velocity/direct.h"
 
@@ -162,7 +163,7 @@ ContactPlan Plan(const Simulation::Impl& sim, const BodyDesc& body, float clear,
     const SurfacePoint check = QuerySurface(body, p.xn);
     if (check.distance < clear) p.xn = p.xn + check.normal * (clear - check.distance);
     // The vorton's share of the vortex sheet: patch a = share V^(2/3) (its lattice cross-section), k = a / V.
-    p.k = bs.sheetShare / std::cbrt(float(kFourThirdsPi) * r * r * r);
+    p.k = bs.sheetShare / float(Cbrt(double(float(kFourThirdsPi) * r * r * r)));
     return p;
 }
 
@@ -221,7 +222,8 @@ void PrepareVortonContacts(Simulation::Impl& sim, const BodyDesc& body) {
     double patches = 0.0;
     for (std::uint32_t i : bs.contacts) {
         const double r = sim.radius[i];
-        patches += std::cbrt(kFourThirdsPi * r * r * r) * std::cbrt(kFourThirdsPi * r * r * r);
+        const double side = Cbrt(kFourThirdsPi * r * r * r);
+        patches += side * side;
     }
     bs.sheetShare = float(std::min(1.0, SurfaceArea(body) / patches));
 }

@@ -13,7 +13,7 @@
 
 #include <cstdint>
 
-#if defined(__SSE__) || defined(__x86_64__)
+#if defined(__SSE__) || defined(__x86_64__) || defined(_M_X64)
 #include <xmmintrin.h>
 #define VORTON_HAS_MXCSR 1
 #elif defined(__aarch64__)
@@ -25,8 +25,12 @@ namespace vorton::detail {
 #if defined(VORTON_HAS_MXCSR)
 constexpr std::uint64_t kIeeeFpControl = 0x1F80u;
 constexpr std::uint64_t kFlushToZeroBits = 0x8040u;  // FTZ (bit 15) | DAZ (bit 6)
-inline std::uint64_t ReadFpControl() { return _mm_getcsr(); }
-inline void WriteFpControl(std::uint64_t v) { _mm_setcsr(unsigned(v)); }
+inline std::uint64_t ReadFpControl() {
+    return _mm_getcsr();
+}
+inline void WriteFpControl(std::uint64_t v) {
+    _mm_setcsr(unsigned(v));
+}
 #elif defined(VORTON_HAS_FPCR)
 constexpr std::uint64_t kIeeeFpControl = 0;
 constexpr std::uint64_t kFlushToZeroBits = std::uint64_t(1) << 24;  // FPCR.FZ
@@ -35,11 +39,15 @@ inline std::uint64_t ReadFpControl() {
     __asm__ __volatile__("mrs %0, fpcr" : "=r"(v));
     return v;
 }
-inline void WriteFpControl(std::uint64_t v) { __asm__ __volatile__("msr fpcr, %0" : : "r"(v) : "memory"); }
+inline void WriteFpControl(std::uint64_t v) {
+    __asm__ __volatile__("msr fpcr, %0" : : "r"(v) : "memory");
+}
 #else
 constexpr std::uint64_t kIeeeFpControl = 0;
 constexpr std::uint64_t kFlushToZeroBits = 0;  // unknown target: no control word, FTZ cannot be set
-inline std::uint64_t ReadFpControl() { return 0; }
+inline std::uint64_t ReadFpControl() {
+    return 0;
+}
 inline void WriteFpControl(std::uint64_t) {}
 #endif
 

@@ -6,6 +6,7 @@
 #include <limits>
 #include <cmath>
 
+#include "core/ieee_math.h"
 #include "core/parallel.h"
 
 namespace vorton::detail {
@@ -173,7 +174,7 @@ UniformGrid FitGrid(const Vec3Array& points, const Vec3Array* extra, std::size_t
         return g;
     }
     const double cells = double(std::max<std::size_t>(targetCells, 1));
-    const double h = std::pow(measure / cells, 1.0 / activeCount);
+    const double h = RootN(measure / cells, activeCount);
     int dims[3];
     for (int a = 0; a < 3; ++a) dims[a] = active[a] ? NextPow2(std::max(1.0, std::ceil(ext[a] / h))) : 1;
     // Reference rule: halve all axes while the total is at least 8x the target.

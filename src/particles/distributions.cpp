@@ -9,14 +9,21 @@
 #include <cstdio>
 #include <string>
 
+#include "core/ieee_math.h"
 #include "core/rng.h"
 
 namespace vorton {
 
 namespace {
 
+using detail::Cbrt;  // libm-free (core/ieee_math.h): the same initial state on every platform
+using detail::Exp;
+using detail::RootN;
+using detail::Sin;
+using detail::SinCos;
+
 constexpr double kPi = 3.14159265358979323846;
-const float kRadiusPerSpacing = float(std::cbrt(3.0 / (4.0 * kPi)));
+const float kRadiusPerSpacing = float(Cbrt(3.0 / (4.0 * kPi)));
 
 std::string Num(double v) {
     char b[64];
@@ -76,7 +83,7 @@ Status MakeRing(const RingDesc& d, float ambientTemperature, std::vector<VortonD
     const double cut = gauss ? 2.5 * d.coreRadius : d.coreRadius;
     const double R = d.radius;
     const double tube = 2.0 * kPi * R * kPi * cut * cut;
-    const double hs = std::cbrt(tube / d.count);
+    const double hs = Cbrt(tube / d.count);
     const std::string shape = "ring.core_radius = " + Num(d.coreRadius) + " (ring.radius = " + Num(d.radius) +
                               ", ring.count = " + std::to_string(d.count) + ")";
     const double nrD = std::ceil((R + cut) / hs), nzD = std::ceil(cut / hs);
@@ -93,7 +100,7 @@ Status MakeRing(const RingDesc& d, float ambientTemperature, std::vector<VortonD
                 const double rho = std::sqrt(x * x + y * y);
                 const double dist2 = (rho - R) * (rho - R) + z * z;
                 if (dist2 >= cut * cut || rho <= 0) continue;
-                const double f = gauss ? std::exp(-dist2 / (double(d.coreRadius) * d.coreRadius)) : 1.0;
+                const double f = gauss ? Exp(-dist2 / (double(d.coreRadius) * d.coreRadius)) : 1.0;
                 pts.push_back({x, y, z, f, rho});
             }
     if (Status st = CheckMade(shape, pts.size(), d.count, hs); !st.ok()) return st;
@@ -126,7 +133,7 @@ Status MakeGaussianBlob(const GaussianBlobDesc& d, float ambientTemperature, std
         return Status::Invalid("gaussian-blob: give temperature or density, not both");
     if (!(d.count > 0 && d.count <= 50000000)) return Bad("gaussian-blob.count", d.count, "must be in [1, 5e7]");
     const double cut = 3.0 * d.radius;
-    const double hs = std::cbrt(4.0 / 3.0 * kPi * cut * cut * cut / d.count);
+    const double hs = Cbrt(4.0 / 3.0 * kPi * cut * cut * cut / d.count);
     const int n = int(std::ceil(cut / hs));
     const float r = float(hs) * kRadiusPerSpacing;
     for (int k = -n; k < n; ++k)
@@ -135,7 +142,7 @@ Status MakeGaussianBlob(const GaussianBlobDesc& d, float ambientTemperature, std
                 const double x = (i + 0.5) * hs, y = (j + 0.5) * hs, z = (k + 0.5) * hs;
                 const double d2 = x * x + y * y + z * z;
                 if (d2 >= cut * cut) continue;
-                const float f = float(std::exp(-d2 / (double(d.radius) * d.radius)));
+                const float f = float(Exp(-d2 / (double(d.radius) * d.radius)));
                 VortonDesc v;
                 v.position = d.center + Vec3{float(x), float(y), float(z)};
                 v.vorticity = d.vorticity * f;
@@ -164,7 +171,7 @@ Status MakeNoiseBox(const NoiseBoxDesc& d, std::vector<VortonDesc>* out) {
             vol *= ext[a];
             ++active;
         }
-    const double hs = active ? std::pow(vol / d.count, 1.0 / active) : 1.0;
+    const double hs = active ? RootN(vol / d.count, active) : 1.0;
     const float r = float(hs) * kRadiusPerSpacing;
     for (int i = 0; i < d.count; ++i) {
         using detail::Uniform01;
@@ -198,7 +205,7 @@ Status MakeSheet(const SheetDesc& d, float ambientTemperature, std::vector<Vorto
     if (!(d.count > 0 && d.count <= 50000000)) return Bad("sheet.count", d.count, "must be in [1, 5e7]");
     const Vec3 eu = jump / dU, ew = Cross(n, eu);
     // Lattice: layers across the thickness first (at least one), then a square in-plane spacing.
-    const double hs = std::cbrt(double(d.length) * d.width * d.thickness / d.count);
+    const double hs = Cbrt(double(d.length) * d.width * d.thickness / d.count);
     const double ntD = std::max(1.0, std::round(d.thickness / hs));
     const double h2 = std::sqrt(double(d.length) * d.width * ntD / d.count);
     const double nuD = std::max(1.0, std::round(d.length / h2)), nwD = std::max(1.0, std::round(d.width / h2));
@@ -208,14 +215,14 @@ Status MakeSheet(const SheetDesc& d, float ambientTemperature, std::vector<Vorto
                                ntD * nuD * nwD);
     const int nt = int(ntD), nu = int(nuD), nw = int(nwD);
     const double hu = double(d.length) / nu, hw = double(d.width) / nw, hn = double(d.thickness) / nt;
-    const float r = float(std::cbrt(3.0 * hu * hw * hn / (4.0 * kPi)));  // V = cell volume
+    const float r = float(Cbrt(3.0 * hu * hw * hn / (4.0 * kPi)));  // V = cell volume
     // omega = n x dU / t: Sum omega V = n x dU * length * width (the sheet strength times its area).
     const Vec3 omega = ew * float(dU / d.thickness);
     for (int k = 0; k < nt; ++k)
         for (int j = 0; j < nw; ++j)
             for (int i = 0; i < nu; ++i) {
                 const double u = (i + 0.5) * hu - 0.5 * d.length, w = (j + 0.5) * hw - 0.5 * d.width;
-                const double h = (k + 0.5) * hn - 0.5 * d.thickness + d.perturbation * std::sin(2.0 * kPi * u / d.wavelength);
+                const double h = (k + 0.5) * hn - 0.5 * d.thickness + d.perturbation * Sin(2.0 * kPi * u / d.wavelength);
                 VortonDesc v;
                 v.position = d.center + eu * float(u) + ew * float(w) + n * float(h);
                 v.vorticity = omega;
@@ -241,7 +248,7 @@ Status MakeTube(const TubeDesc& d, float ambientTemperature, std::vector<VortonD
     Frame(axis, &e1, &e2);
     const bool gauss = d.profile == RingProfile::Gaussian;
     const double cut = gauss ? 2.5 * d.coreRadius : d.coreRadius;  // as for rings
-    const double hs = std::cbrt(kPi * cut * cut * d.length / d.count);
+    const double hs = Cbrt(kPi * cut * cut * d.length / d.count);
     const std::string shape = "tube.core_radius = " + Num(d.coreRadius) + " (tube.length = " + Num(d.length) +
                               ", tube.count = " + std::to_string(d.count) + ")";
     const double nsD = std::max(1.0, std::round(d.length / hs)), ncD = std::ceil(cut / hs);
@@ -259,18 +266,20 @@ Status MakeTube(const TubeDesc& d, float ambientTemperature, std::vector<VortonD
         for (int i = -nc; i < nc; ++i) {
             const double x = (i + 0.5) * hs, y = (j + 0.5) * hs, d2 = x * x + y * y;
             if (d2 >= cut * cut) continue;
-            const double f = gauss ? std::exp(-d2 / (double(d.coreRadius) * d.coreRadius)) : 1.0;
+            const double f = gauss ? Exp(-d2 / (double(d.coreRadius) * d.coreRadius)) : 1.0;
             section.push_back({x, y, f});
             unit += f * hs * hs;
         }
     if (Status st = CheckMade(shape, section.size() * std::size_t(ns), d.count, hs); !st.ok()) return st;
     const double w0 = unit > 0 ? d.circulation / unit : 0.0;
-    const float r = float(std::cbrt(3.0 * hs * hs * ha / (4.0 * kPi)));
+    const float r = float(Cbrt(3.0 * hs * hs * ha / (4.0 * kPi)));
     const double k = 2.0 * kPi / d.wavelength;
     for (int s = 0; s < ns; ++s) {
         const double a = (s + 0.5) * ha - 0.5 * d.length;
         // Centre line c(a) = a axis + perturbation sin(k a) e1; vorticity along its tangent.
-        const double off = d.perturbation * std::sin(k * a), slope = d.perturbation * k * std::cos(k * a);
+        double sinKa, cosKa;
+        SinCos(k * a, &sinKa, &cosKa);
+        const double off = d.perturbation * sinKa, slope = d.perturbation * k * cosKa;
         Vec3 t = axis + e1 * float(slope);
         t = t / Length(t);
         for (const P& p : section) {
@@ -307,7 +316,7 @@ Status MakeTracerBox(Vec3 mn, Vec3 mx, int count, std::vector<Vec3>* out) {
                 ++k;
             }
         if (k == 0) break;
-        hs = std::pow(vol / count, 1.0 / k);
+        hs = RootN(vol / count, k);
         bool thin = false;
         for (int a = 0; a < 3; ++a)
             if (spaced[a] && double(ext[a]) < hs) {

@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "core/ieee_math.h"
 #include "core/parallel.h"
 #include "core/rng.h"
 #include "core/simulation_impl.h"
@@ -183,7 +184,9 @@ Birth SampleBirth(const EmitterDesc& d, const Frame& frame, std::uint64_t step, 
     const double rad = std::sqrt(ri * ri + (ro * ro - ri * ri) * Uniform01(seed, step, index, kPos0));
     const double phi = kTwoPi * Uniform01(seed, step, index, kPos1);
     const float h = d.ringHeight * (Uniform01(seed, step, index, kPos2) - 0.5f);
-    const float c = float(std::cos(phi)), s = float(std::sin(phi));
+    double sinPhi, cosPhi;
+    detail::SinCos(phi, &sinPhi, &cosPhi);
+    const float c = float(cosPhi), s = float(sinPhi);
     b.r = frame.e1 * c + frame.e2 * s;
     b.t = frame.e2 * c - frame.e1 * s;
     b.a = frame.axis;

@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/ieee_math.h"
 #include "core/parallel.h"
 
 namespace vorton::detail {
@@ -86,7 +87,7 @@ void Baroclinic(Simulation::Impl& sim, float dt) {
     PhysicsScratch& ps = sim.physics;
     // Cell volume; a collapsed axis counts with the vorton spacing as thickness.
     const float rmax = *std::max_element(sim.radius.begin(), sim.radius.end());
-    const double spacing = std::cbrt(kFourThirdsPi) * rmax;
+    const double spacing = Cbrt(kFourThirdsPi) * rmax;
     double cellVolume = 1.0;
     for (int a = 0; a < 3; ++a) cellVolume *= g.Collapsed(a) ? spacing : double(g.cell[a]);
     const float invCell = float(1.0 / cellVolume);

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/ieee_math.h"
 #include "core/parallel.h"
 
 namespace vorton::detail {
@@ -23,13 +24,13 @@ Reactants React(Reactants in, const CombustionSettings& k, float dt) {
     Reactants out = in;
     if (!(in.temperature > 0.0f)) return out;
     const double t = in.temperature;
-    const double kc = double(k.combustionRate) * std::exp(-double(k.activationTemperature) / t);
+    const double kc = double(k.combustionRate) * Exp(-double(k.activationTemperature) / t);
     const double ts = t / double(k.smokeTemperature);
-    const double ks = double(k.smokeRate) * std::exp(-ts * ts);
+    const double ks = double(k.smokeRate) * Exp(-ts * ts);
     const double fuel = in.fuel, flame = in.flame;
-    const double fuelNew = fuel * std::exp(-kc * dt);
+    const double fuelNew = fuel * Exp(-kc * dt);
     const double burnt = fuel - fuelNew;
-    const double half = std::exp(-0.5 * ks * dt);
+    const double half = Exp(-0.5 * ks * dt);
     const double flameNew = (flame * half + burnt) * half;
     out.fuel = float(fuelNew);
     // Round-off guard: the float sum must not exceed the old one (smoke never decreases).

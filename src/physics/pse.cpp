@@ -35,6 +35,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/ieee_math.h"
 #include "core/parallel.h"
 #include "core/simd.h"
 
@@ -43,6 +44,7 @@ namespace vorton::detail {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+const double kTwoPiPow1p5 = 2.0 * kPi * std::sqrt(2.0 * kPi);  // (2 pi)^(3/2) without libm's pow
 constexpr int kLanes = 16;
 constexpr int kRadixBits = 11;
 
@@ -221,9 +223,9 @@ double PseMass(double c) {
     double sum = 0.0;
     for (int i = 0; i <= n; ++i) {
         const double r = i * h, t = 1.0 - (r * r) / (c * c);
-        sum += r * r * std::exp(-0.5 * r * r) * t * t * (i == 0 || i == n ? 1.0 : (i % 2 ? 4.0 : 2.0));
+        sum += r * r * Exp(-0.5 * r * r) * t * t * (i == 0 || i == n ? 1.0 : (i % 2 ? 4.0 : 2.0));
     }
-    return 4.0 * kPi * std::pow(2.0 * kPi, -1.5) * sum * h / 3.0;
+    return 4.0 * kPi / kTwoPiPow1p5 * sum * h / 3.0;
 }
 
 // Bounded work per step: a huge dt (the API accepts any finite dt) would otherwise ask for millions of
@@ -264,7 +266,7 @@ void DiffuseChannels(Simulation::Impl& sim, float dt, float diff, std::vector<fl
     // lattice (1000 at one point: ~100x) multiply it and the update overshoots with growing amplitude, so
     // past 1.5x the sub-steps grow by that factor (vorton lattices measure about 1: unchanged there). The
     // first sub-step's exchange measures it; when it asks for more sub-steps, that pass is redone.
-    static const double kLatticeSum = std::pow(2.0 * kPi, 1.5) * PseMass(kPseCutoff);
+    static const double kLatticeSum = kTwoPiPow1p5 * PseMass(kPseCutoff);
     auto substeps = [&](double crowd) {
         const double want = std::ceil(double(dt) * rate * (crowd > 1.5 ? crowd : 1.0) / kPseMaxStep);
         return want >= kPseMaxSubsteps ? int(kPseMaxSubsteps) : std::max(1, int(want));
@@ -273,7 +275,7 @@ void DiffuseChannels(Simulation::Impl& sim, float dt, float diff, std::vector<fl
     // is renormalised to sigma^2 so that kappa (nu) is the true diffusivity (viscosity).
     auto coefFor = [&](int sub) {
         const double h = double(dt) / sub;
-        return float(h * rate / (PseSecondMoment(kPseCutoff) * double(sigma) * sigma * sigma * std::pow(2.0 * kPi, 1.5)));
+        return float(h * rate / (PseSecondMoment(kPseCutoff) * double(sigma) * sigma * sigma * kTwoPiPow1p5));
     };
     int sub = substeps(1.0);
     float coef = coefFor(sub);
@@ -329,7 +331,7 @@ float PseSigma(const std::vector<float>& radius) {
     if (radius.empty()) return 0.0f;
     const float rmax = *std::max_element(radius.begin(), radius.end());
     // (4/3 pi)^(1/3) r = V^(1/3), the lattice spacing of vortons of radius r.
-    return kPseSigmaPerSpacing * float(std::cbrt(4.0 / 3.0 * kPi)) * rmax;
+    return kPseSigmaPerSpacing * float(Cbrt(4.0 / 3.0 * kPi)) * rmax;
 }
 
 double PseSecondMoment(double c) {
@@ -340,10 +342,10 @@ double PseSecondMoment(double c) {
     double sum = 0.0;
     for (int i = 0; i <= n; ++i) {
         const double r = i * h, t = 1.0 - (r * r) / (c * c);
-        const double f = r * r * r * r * std::exp(-0.5 * r * r) * t * t;
+        const double f = r * r * r * r * Exp(-0.5 * r * r) * t * t;
         sum += f * (i == 0 || i == n ? 1.0 : (i % 2 ? 4.0 : 2.0));
     }
-    return 4.0 * kPi / 3.0 * std::pow(2.0 * kPi, -1.5) * sum * h / 3.0;
+    return 4.0 * kPi / 3.0 / kTwoPiPow1p5 * sum * h / 3.0;
 }
 
 void BuildPsePartition(const Vec3Array& pos, float cell, PsePartition* p) {
@@ -382,7 +384,8 @@ void BuildPsePartition(const Vec3Array& pos, float cell, PsePartition* p) {
         }
     });
     const double total = double(dims[0]) * double(dims[1]) * double(dims[2]);
-    const int bits = std::max(1, int(std::ceil(std::log2(total))));
+    int bits = 1;  // ceil(log2(total)) without libm: total < 2^63
+    while (bits < 63 && double(std::uint64_t(1) << bits) < total) ++bits;
     RadixSort(p, bits);
     for (std::size_t s = 0; s < n; ++s)
         if (s == 0 || p->key[s] != p->key[s - 1]) {

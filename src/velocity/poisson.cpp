@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/ieee_math.h"
 #include "core/parallel.h"
 #include "core/simd.h"
 #include "velocity/multigrid.h"
@@ -113,10 +114,14 @@ int GaussianTaps(double t, std::vector<double>* w) {
     const double reach = std::ceil(3.0 * std::sqrt(t));
     const int half = std::max(1, reach < double(kMaxHalf) ? int(reach) : kMaxHalf);
     w->resize(std::size_t(2 * half + 1));
+    // e^-t I_n(t) by Miller's recurrence (core/ieee_math.h: no libm, the same bits everywhere), into the
+    // upper half of w and then mirrored.
+    double* bessel = w->data() + half;
+    if (t <= 600.0) ScaledBesselI(t, half, bessel);
     double sum = 0.0;
     for (int q = -half; q <= half; ++q) {
-        const double v = t > 600.0 ? std::exp(-0.5 * double(q) * double(q) / t)
-                                  : std::exp(-t) * std::cyl_bessel_i(double(std::abs(q)), t);
+        const int n = q < 0 ? -q : q;
+        const double v = t > 600.0 ? Exp(-0.5 * double(q) * double(q) / t) : bessel[n];
         (*w)[std::size_t(q + half)] = v;
         sum += v;
     }

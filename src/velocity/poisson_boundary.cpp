@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/ieee_math.h"
 #include "core/parallel.h"
 #include "core/simd.h"
 
@@ -194,7 +195,7 @@ void FreeSpacePotential::DirectScalar(std::size_t b, std::size_t e, const double
         double d2 = mRho2[p];
         for (int a = 0; a < 3; ++a)
             if (!mGrid.Collapsed(a)) d2 += (x[a] - ps[a]) * (x[a] - ps[a]);
-        const double g = mActive == 2 ? -std::log(d2) : mActive == 1 ? -2.0 * kPi * std::sqrt(d2) : 0.0;
+        const double g = mActive == 2 ? -Log(d2) : mActive == 1 ? -2.0 * kPi * std::sqrt(d2) : 0.0;
         acc[0] += mAx[p] * g;
         acc[1] += mAy[p] * g;
         acc[2] += mAz[p] * g;

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "core/finite.h"
+#include "core/ieee_math.h"
 #include "core/parallel.h"
 #include "core/timer.h"
 #include "velocity/direct.h"
@@ -35,7 +36,9 @@ void BuildPicSources(const Simulation::Impl& sim, const Vec3Array& vpos, Velocit
     SplatVec3(g, vpos, alpha, &nodeAlpha, &vc.splatBins);
     int k = 0;
     const double measure = g.CellMeasure(&k);
-    const float nodeRadius = k ? float(std::cbrt(3.0 * std::pow(measure, 3.0 / k) / (4.0 * 3.14159265358979))) : 0.0f;
+    const double nodeSpacing = k ? RootN(measure, k) : 0.0;  // (cell measure)^(1/k)
+    const double nodeVolume = nodeSpacing * nodeSpacing * nodeSpacing;
+    const float nodeRadius = k ? float(Cbrt(3.0 * nodeVolume / (4.0 * 3.14159265358979))) : 0.0f;
     const float rho = std::max(vc.coreLength, nodeRadius > 0.0f ? nodeRadius : 1e-6f);
     vc.picSources.resize(g.NodeCount());
     for (std::size_t n = 0; n < g.NodeCount(); ++n)
@@ -120,7 +123,7 @@ void EvaluateVelocity(Simulation::Impl& sim, const Vec3Array& vpos, const Vec3Ar
     // 2. Auto-mollification: core radius L * h with h the cell size (k-th root of the cell measure).
     int active = 0;
     const double measure = vc.grid.CellMeasure(&active);
-    const double h = active ? std::pow(measure, 1.0 / active) : 0.0;
+    const double h = active ? RootN(measure, active) : 0.0;
     // Capped at the largest float: a huge grid times a huge L would be inf, which the snapshot of the state
     // refuses (found by fuzzing); the field is the same (the core covers everything either way).
     vc.coreLength = s.mollify > 0.0f ? float(std::min(double(s.mollify) * h, double(std::numeric_limits<float>::max()))) : 0.0f;
