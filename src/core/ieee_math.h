@@ -110,8 +110,9 @@ inline double Log(double x) {
     return de * kLn2Hi - ((hfsq - (s * (hfsq + r) + de * kLn2Lo)) - f);
 }
 
-/// Cube root, any sign (cbrt(-x) = -cbrt(x), 0, inf and NaN returned as they are). A first guess from the
-/// exponent bits (about 5 % off), then three Halley steps y <- y (y^3 + 2x) / (2 y^3 + x) (cubic
+/// Cube root, any sign (cbrt(-x) = -cbrt(x), 0, inf and NaN returned as they are). |x| = 2^(3q) m with
+/// m in [1, 8) (exponent bits; cbrt = 2^q cbrt(m) exactly), a first guess from m's bits (about 5 % off),
+/// then three Halley steps y <- y (y^3 + 2x) / (2 y^3 + x) (cubic
 /// convergence: 5e-2 -> 1e-4 -> 1e-12 -> rounding) and one Newton step that settles the last bit.
 inline double Cbrt(double x) {
     if (x == 0.0 || x != x || x == std::numeric_limits<double>::infinity() ||
