@@ -18,7 +18,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/ieee_math.h"
 #include "core/parallel.h"
+#include "core/simd.h"
 #include "velocity/multigrid.h"
 #include "velocity/poisson_boundary.h"
 
@@ -53,7 +55,7 @@ Difference DifferenceAt(int i, int n, double h) {
 }
 
 // out[i] = (wa a[i] + wb b[i] + wc c[i]) * scale on a row (vectorised, same order at every width).
-__attribute__((target_clones("avx512f", "avx2", "default"))) void RowDifference(
+VORTON_SIMD_CLONES void RowDifference(
     const double* __restrict a, const double* __restrict b, const double* __restrict c, double wa, double wb,
     double wc, double scale, double* __restrict out, int len) {
     for (int i = 0; i < len; ++i) out[i] = (wa * a[i] + wb * b[i] + wc * c[i]) * scale;
@@ -112,10 +114,14 @@ int GaussianTaps(double t, std::vector<double>* w) {
     const double reach = std::ceil(3.0 * std::sqrt(t));
     const int half = std::max(1, reach < double(kMaxHalf) ? int(reach) : kMaxHalf);
     w->resize(std::size_t(2 * half + 1));
+    // e^-t I_n(t) by Miller's recurrence (core/ieee_math.h: no libm, the same bits everywhere), into the
+    // upper half of w and then mirrored.
+    double* bessel = w->data() + half;
+    if (t <= 600.0) ScaledBesselI(t, half, bessel);
     double sum = 0.0;
     for (int q = -half; q <= half; ++q) {
-        const double v = t > 600.0 ? std::exp(-0.5 * double(q) * double(q) / t)
-                                  : std::exp(-t) * std::cyl_bessel_i(double(std::abs(q)), t);
+        const int n = q < 0 ? -q : q;
+        const double v = t > 600.0 ? Exp(-0.5 * double(q) * double(q) / t) : bessel[n];
         (*w)[std::size_t(q + half)] = v;
         sum += v;
     }
@@ -124,7 +130,7 @@ int GaussianTaps(double t, std::vector<double>* w) {
 }
 
 // out[i] += w * in[i] on a row (vectorised; the same per-element order at every width).
-__attribute__((target_clones("avx512f", "avx2", "default"))) void RowAxpy(float w, const float* __restrict in,
+VORTON_SIMD_CLONES void RowAxpy(float w, const float* __restrict in,
                                                                            float* __restrict out, int len) {
     for (int i = 0; i < len; ++i) out[i] += w * in[i];
 }

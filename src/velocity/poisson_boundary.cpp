@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/ieee_math.h"
 #include "core/parallel.h"
+#include "core/simd.h"
 
 namespace vorton::detail {
 
@@ -193,7 +195,7 @@ void FreeSpacePotential::DirectScalar(std::size_t b, std::size_t e, const double
         double d2 = mRho2[p];
         for (int a = 0; a < 3; ++a)
             if (!mGrid.Collapsed(a)) d2 += (x[a] - ps[a]) * (x[a] - ps[a]);
-        const double g = mActive == 2 ? -std::log(d2) : mActive == 1 ? -2.0 * kPi * std::sqrt(d2) : 0.0;
+        const double g = mActive == 2 ? -Log(d2) : mActive == 1 ? -2.0 * kPi * std::sqrt(d2) : 0.0;
         acc[0] += mAx[p] * g;
         acc[1] += mAy[p] * g;
         acc[2] += mAz[p] * g;
@@ -206,7 +208,7 @@ constexpr int kLanes = 16;  // Targets per SIMD block (a tile holds up to kTile 
 constexpr int kBatch = 64;  // Accepted blocks gathered before one vectorised pass.
 
 // Near field: 16 targets against sorted sources [b, e), the core-consistent Green's function.
-__attribute__((target_clones("avx512f", "avx2", "default"))) void Near16(
+VORTON_SIMD_CLONES void Near16(
     const float* __restrict sx, const float* __restrict sy, const float* __restrict sz, const float* __restrict sax,
     const float* __restrict say, const float* __restrict saz, const float* __restrict srho2,
     const float* __restrict sinv2, const float* __restrict shalf, std::size_t b, std::size_t e,
@@ -240,7 +242,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void Near16(
 }
 
 // Far field: 16 targets against `count` accepted blocks (float records, layout in Build).
-__attribute__((target_clones("avx512f", "avx2", "default"))) void Far16(
+VORTON_SIMD_CLONES void Far16(
     const float* const* __restrict list, int count, const float* __restrict px, const float* __restrict py,
     const float* __restrict pz, float* __restrict ox, float* __restrict oy, float* __restrict oz) {
     float acc[3][kLanes];
