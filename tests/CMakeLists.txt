@@ -1,6 +1,12 @@
 # SPDX-License-Identifier: MIT
 # One executable per test file; the folder name is the ctest label (unit, determinism, regression,
-# validation, hardcase). Add a test by dropping tests/<label>/test_<name>.cpp.
+# validation, hardcase, soak). Add a test by dropping tests/<label>/test_<name>.cpp.
+#
+# soak (issue 14's long runs; needs the bench's measure library, so only with VORTON_BUILD_BENCH): every
+# built-in scene for >= 3000 steps and the end-to-end ring-speed / leapfrog-period regressions. DISABLED
+# until the long-run stability work is merged (today most scenes turn non-finite; see tests/soak/), so the
+# tree stays green; run them anyway with `ctest -L soak -C Release --test-dir build` after removing
+# VORTON_SOAK_DISABLED below, or directly: ./build/tests/soak_test_soak.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -11,17 +17,27 @@ target_compile_options(vorton_testutil PUBLIC -ffp-contract=off)
 target_compile_definitions(vorton_testutil PUBLIC
     VORTON_DEMO_EXE="$<$<TARGET_EXISTS:vorton-demo>:$<TARGET_FILE:vorton-demo>>")
 
-foreach(label unit determinism regression validation hardcase)
+set(VORTON_SOAK_DISABLED TRUE)  # the lead sets FALSE when the stability devices are merged
+set(labels unit determinism regression validation hardcase)
+if(TARGET vorton_bench_measure)
+    list(APPEND labels soak)
+endif()
+set(extra_props_soak DISABLED ${VORTON_SOAK_DISABLED} TIMEOUT 600)
+
+foreach(label ${labels})
     file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${label}/test_*.cpp)
     foreach(src ${tests})
         get_filename_component(name ${src} NAME_WE)
         set(target ${label}_${name})
         add_executable(${target} ${src})
         target_link_libraries(${target} PRIVATE vorton_testutil GTest::gtest_main vorton_options)
+        if(label STREQUAL "soak")
+            target_link_libraries(${target} PRIVATE vorton_bench_measure)
+        endif()
         if(TARGET vorton-demo)
             add_dependencies(${target} vorton-demo)
         endif()
-        gtest_discover_tests(${target} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60
+        gtest_discover_tests(${target} PROPERTIES LABELS ${label} ${extra_props_${label}} DISCOVERY_TIMEOUT 60
             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
     endforeach()
 endforeach()

@@ -1,0 +1,153 @@
+// SPDX-License-Identifier: MIT
+#include "trajectory_measure.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "soak_checks.h"
+
+namespace vorton::bench {
+
+double SaffmanSpeed(double circulation, double radius, double coreRadius) {
+    return circulation / (4.0 * M_PI * radius) * (std::log(8.0 * radius / coreRadius) - 0.558);
+}
+
+namespace {
+
+struct Axis {
+    double o[3], a[3];  // origin and unit direction of travel
+};
+
+Axis RingAxis(const io::VortonDistribution& d) {
+    Axis ax{{d.ring.center.x, d.ring.center.y, d.ring.center.z}, {d.ring.axis.x, d.ring.axis.y, d.ring.axis.z}};
+    const double n = std::sqrt(ax.a[0] * ax.a[0] + ax.a[1] * ax.a[1] + ax.a[2] * ax.a[2]);
+    for (double& c : ax.a) c /= n;
+    return ax;
+}
+
+// Creates the simulation without tracers; fills run->status on failure.
+std::unique_ptr<Simulation> Create(const io::Scene& scene, long vortons, TrajectoryRun* run) {
+    io::Scene s = scene;
+    s.tracers.clear();
+    Status st;
+    auto sim = io::CreateSimulation(s, vortons, -1, &st);
+    if (!sim) run->status = "Invalid(0): " + st.message;
+    else run->vortons = sim->VortonCount();
+    return sim;
+}
+
+// One timed step; false (and run->status set) when it failed.
+bool TimedStep(Simulation& sim, float dt, TrajectoryRun* run, double* msSum) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const StepStatus ss = sim.Step(dt);
+    *msSum += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (!ss.ok()) {
+        run->status = StepFailure(ss.status.code, run->steps + 1);
+        return false;
+    }
+    ++run->steps;
+    return true;
+}
+
+double Along(const double c[3], const Axis& ax) {
+    return (c[0] - ax.o[0]) * ax.a[0] + (c[1] - ax.o[1]) * ax.a[1] + (c[2] - ax.o[2]) * ax.a[2];
+}
+
+// Two core centres in the meridional half-plane (axial s, radius rho), tracked step to step.
+struct CoreTracker {
+    double s[2], rho[2];
+
+    void Update(const Simulation& sim, const Axis& ax) {
+        const Vec3Span p = sim.VortonPositions(), w = sim.VortonVorticity();
+        const Span<const float> r = sim.VortonRadii();
+        const std::size_t n = p.size();
+        std::vector<double> ps(n), pr(n), pw(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            const double d[3] = {p.x[i] - ax.o[0], p.y[i] - ax.o[1], p.z[i] - ax.o[2]};
+            const double along = d[0] * ax.a[0] + d[1] * ax.a[1] + d[2] * ax.a[2];
+            const double q[3] = {d[0] - along * ax.a[0], d[1] - along * ax.a[1], d[2] - along * ax.a[2]};
+            ps[i] = along;
+            pr[i] = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+            const double wm = std::sqrt(double(w.x[i]) * w.x[i] + double(w.y[i]) * w.y[i] + double(w.z[i]) * w.z[i]);
+            pw[i] = wm * double(r[i]) * r[i] * r[i];  // |alpha| up to the constant 4/3 pi
+        }
+        for (int it = 0; it < 3; ++it) {
+            double sw[2] = {0, 0}, ss[2] = {0, 0}, sr[2] = {0, 0};
+            for (std::size_t i = 0; i < n; ++i) {
+                double dd[2];
+                for (int k = 0; k < 2; ++k) dd[k] = (ps[i] - s[k]) * (ps[i] - s[k]) + (pr[i] - rho[k]) * (pr[i] - rho[k]);
+                const int k = dd[1] < dd[0] ? 1 : 0;
+                sw[k] += pw[i];
+                ss[k] += pw[i] * ps[i];
+                sr[k] += pw[i] * pr[i];
+            }
+            for (int k = 0; k < 2; ++k)
+                if (sw[k] > 0) {
+                    s[k] = ss[k] / sw[k];
+                    rho[k] = sr[k] / sw[k];
+                }
+        }
+    }
+};
+
+}  // namespace
+
+TrajectoryRun MeasureRing(const io::Scene& scene, long vortons, float dt, double tStart, double tEnd) {
+    TrajectoryRun run;
+    auto sim = Create(scene, vortons, &run);
+    if (!sim) return run;
+    const Axis ax = RingAxis(scene.vortons.at(0));
+    double msSum = 0, c0 = 0, t0 = 0, e0 = 0;
+    bool started = false;
+    while (sim->Time() < tEnd - 0.5 * dt) {
+        if (!TimedStep(*sim, dt, &run, &msSum)) break;
+        const Diagnostics d = sim->ComputeDiagnostics();
+        if (!started && sim->Time() >= tStart - 0.5 * dt) {
+            started = true;
+            c0 = Along(d.centroid, ax);
+            t0 = sim->Time();
+            e0 = d.energy;
+        } else if (started) {
+            run.speed = (Along(d.centroid, ax) - c0) / (sim->Time() - t0);
+            run.energyDrift = std::max(run.energyDrift, std::abs(d.energy / e0 - 1.0));
+        }
+    }
+    run.msStep = run.steps > 0 ? msSum / run.steps : 0;
+    return run;
+}
+
+TrajectoryRun MeasureLeapfrog(const io::Scene& scene, float dt, double tEnd, int maxPasses) {
+    TrajectoryRun run;
+    run.period = std::numeric_limits<double>::quiet_NaN();
+    auto sim = Create(scene, -1, &run);
+    if (!sim) return run;
+    const Axis ax = RingAxis(scene.vortons.at(0));
+    CoreTracker cores;
+    for (int k = 0; k < 2; ++k) {
+        const io::VortonDistribution& d = scene.vortons.at(std::size_t(k));
+        const double c[3] = {d.ring.center.x, d.ring.center.y, d.ring.center.z};
+        cores.s[k] = Along(c, ax);
+        cores.rho[k] = d.ring.radius;
+    }
+    double msSum = 0, e0 = 0, gapPrev = cores.s[0] - cores.s[1], tPrev = 0;
+    while (sim->Time() < tEnd - 0.5 * dt) {
+        if (!TimedStep(*sim, dt, &run, &msSum)) break;
+        const Diagnostics d = sim->ComputeDiagnostics();
+        if (run.steps == 1) e0 = d.energy;
+        else run.energyDrift = std::max(run.energyDrift, std::abs(d.energy / e0 - 1.0));
+        cores.Update(*sim, ax);
+        const double gap = cores.s[0] - cores.s[1], t = sim->Time();
+        if ((gap < 0) != (gapPrev < 0)) run.passTimes.push_back(tPrev + (t - tPrev) * gapPrev / (gapPrev - gap));
+        gapPrev = gap;
+        tPrev = t;
+        if (maxPasses > 0 && int(run.passTimes.size()) >= maxPasses) break;
+    }
+    const std::size_t n = run.passTimes.size();
+    if (n >= 2) run.period = 2.0 * (run.passTimes.back() - run.passTimes.front()) / double(n - 1);
+    run.msStep = run.steps > 0 ? msSum / run.steps : 0;
+    return run;
+}
+
+}  // namespace vorton::bench

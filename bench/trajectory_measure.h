@@ -1,0 +1,52 @@
+// SPDX-License-Identifier: MIT
+// End-to-end trajectory measures of issue 14, shared by `vorton-bench trajectory` and tests/soak/.
+//
+// Ring speed: the travel along the ring's axis of the |omega|-weighted vorton centroid (Diagnostics::centroid)
+// between tStart and tEnd, divided by the elapsed time, against Saffman's speed of a Gaussian-core ring
+// U = Gamma / (4 pi R) (ln(8R/delta) - 0.558) (Saffman 1970; 0.997 m/s for R = 1, delta = 0.2, Gamma = 4).
+// Energy drift: max over the window of |E/E0 - 1| with E = Diagnostics::energy, E0 its value at tStart.
+//
+// Leapfrog pass-throughs: the two rings are tracked in the meridional half-plane (s, rho) = (axial
+// coordinate, distance from the axis), which needs no particle ids and so survives remeshing, merging or
+// splitting of vortons. Each ring is a core centre in that plane; every step each vorton is assigned to the
+// nearer of the two centres of the previous step and the centres are recomputed as |alpha|-weighted means
+// (three such Lloyd iterations). At a pass-through the cores are separated radially, when their radii cross
+// they are separated axially, so the nearest-centre assignment never confuses them while the cores stay
+// apart. A pass-through is a sign change of s_A - s_B (time interpolated linearly between steps); the
+// period is the time for both rings to pass once, 2 (t_last - t_first) / (passes - 1).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "scene.h"
+
+namespace vorton::bench {
+
+/// Saffman's translation speed of a thin Gaussian-core ring (m/s).
+double SaffmanSpeed(double circulation, double radius, double coreRadius);
+
+/// Common result of one trajectory run.
+struct TrajectoryRun {
+    std::string status = "ok";  ///< "ok" or e.g. "NonFinite(432)".
+    int steps = 0;              ///< Steps completed.
+    std::size_t vortons = 0;    ///< Vortons at the start.
+    double msStep = 0;          ///< Mean wall ms per Step().
+    double energyDrift = 0;     ///< max |E/E0 - 1| over the window.
+    // Ring:
+    double speed = 0;           ///< Centroid speed over the window (m/s).
+    // Leapfrog:
+    std::vector<double> passTimes;  ///< Simulated times of the pass-throughs (s).
+    double period = 0;              ///< 2 (t_last - t_first) / (passes - 1); NaN with fewer than 2 passes.
+};
+
+/// Steps a ring scene (first distribution a ring) at dt up to tEnd; the window starts at tStart. `vortons`
+/// rescales the count as vorton-demo --vortons (-1 = the scene's). Tracers are dropped (they cost and
+/// measure nothing here).
+TrajectoryRun MeasureRing(const io::Scene& scene, long vortons, float dt, double tStart, double tEnd);
+
+/// Steps a two-ring scene up to tEnd (or until maxPasses pass-throughs, 0 = no limit) and records the
+/// pass-throughs; the energy window starts after the first step.
+TrajectoryRun MeasureLeapfrog(const io::Scene& scene, float dt, double tEnd, int maxPasses = 0);
+
+}  // namespace vorton::bench

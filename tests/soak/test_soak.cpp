@@ -1,0 +1,88 @@
+// SPDX-License-Identifier: MIT
+// Long runs (issue 14): every built-in scene for >= 3000 steps (100 s at 1/30 s) with vorton-demo's
+// defaults at reduced counts, checked against the issue's targets (bench/soak_checks.h):
+//   * no NonFinite (or any other failed step) — issue 14, "Targets";
+//   * max speed never above 5x its maximum over the first 10 s — issue 14;
+//   * unforced scenes (no bodies, emitters, buoyancy or combustion): energy never above 1.1x the initial
+//     value (after the first step) — issue 14.
+// The bounds are the issue's targets as they stand (SoakBounds' defaults); margins are to be re-measured
+// once the stability devices exist. Counts are reduced (as vorton-demo --vortons/--tracers) so that the
+// label stays within the CI budget of 5 minutes on 2 cores (Release, ctest -j2, one thread per scene);
+// emitter-only scenes have nothing to rescale. Tune here: one row per scene.
+// Today (before the stability work) most scenes turn non-finite: the label is DISABLED in
+// tests/CMakeLists.txt (VORTON_SOAK_DISABLED) until the devices are merged.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <set>
+#include <string>
+
+#include "soak_checks.h"
+
+using namespace vorton;
+
+namespace {
+
+struct SoakCase {
+    const char* scene;
+    int steps;
+    long vortons, tracers;  // -1: as in the scene (emitter-only scenes start empty)
+};
+
+// steps >= 3000 (issue 14: "every built-in scene for >= 3000 steps"); counts about 1/3 of the scene's.
+const SoakCase kCases[] = {
+    {"candle", 3000, -1, -1},
+    {"crossed-tubes", 3000, 1000, 2000},
+    {"fire-lifts-ball", 3000, 1000, 2000},
+    {"flow-past-ball", 3000, -1, -1},
+    {"heavy-ball", 3000, 1000, 2000},
+    {"hot-ball", 3000, 1000, 2000},
+    {"jet-ring", 3000, -1, -1},
+    {"large-flame", 3000, -1, -1},
+    {"leapfrog", 3000, 2000, 2000},
+    {"light-under-heavy", 3000, 1000, 2000},
+    {"plume", 3000, -1, -1},
+    {"projectile-spiral", 3000, 1000, 2000},
+    {"projectile", 3000, 1000, 2000},
+    {"ring", 3000, 1500, 2000},
+    {"sphere-in-tube", 3000, 1000, 2000},
+    {"spinning-sphere", 3000, 1000, 2000},
+    {"stratified-ball", 3000, 1200, 2000},
+    {"vortex-sheet", 3000, 1000, 2000},
+    {"vortex-tube", 3000, 1000, 2000},
+};
+
+class Soak : public ::testing::TestWithParam<SoakCase> {};
+
+}  // namespace
+
+TEST_P(Soak, MeetsTheLongRunTargets) {
+    const SoakCase& c = GetParam();
+    bench::SoakRun run;
+    run.steps = c.steps;
+    run.vortons = c.vortons;
+    run.tracers = c.tracers;
+    run.threads = 1;
+    const bench::SoakResult r = bench::RunSoak(c.scene, run);
+    std::printf("SOAK %s\nSOAK %s\n", bench::SoakCsvHeader(), bench::SoakCsvLine(r).c_str());
+    ASSERT_NE(r.status, "Invalid(0)") << r.message;
+    for (const std::string& f : bench::CheckSoak(r)) ADD_FAILURE() << c.scene << ": " << f;
+}
+
+INSTANTIATE_TEST_SUITE_P(BuiltinScenes, Soak, ::testing::ValuesIn(kCases),
+                         [](const ::testing::TestParamInfo<SoakCase>& info) {
+                             std::string n = info.param.scene;
+                             std::replace(n.begin(), n.end(), '-', '_');
+                             return n;
+                         });
+
+// A new scene must get a row (the issue: "every built-in scene").
+TEST(SoakTable, CoversEveryBuiltinScene) {
+    std::set<std::string> table;
+    for (const SoakCase& c : kCases) {
+        table.insert(c.scene);
+        EXPECT_GE(c.steps, 3000) << c.scene;
+    }
+    for (const std::string& s : io::BuiltinScenes()) EXPECT_TRUE(table.count(s)) << s << " has no row in kCases";
+}
