@@ -86,7 +86,10 @@ SoakResult RunSoak(const std::string& name, const SoakRun& run, const std::funct
     r.vortonsFinal = sim->VortonCount();
     r.msStepMean = r.stepsCompleted > 0 ? msSum / r.stepsCompleted : 0.0;
     r.maxSpeedRatio = Ratio(maxSpeed, r.speedReference);
-    r.energyRatio = Ratio(maxEnergy, r.energy0);
+    // 1 + (max E - E0) / |E0|: max E / E0 for a positive E0. Saffman's E = Sum u . (x cross alpha) is negative
+    // for some vorticity fields that are not closed loops (crossed-tubes); the rise is then measured against
+    // the magnitude, so "never above 1.1" still means "never more than 10 % of E0 above E0".
+    r.energyRatio = 1.0 + Ratio(maxEnergy - r.energy0, std::abs(r.energy0));
     r.maxEnstrophyRatio = Ratio(maxEnstrophy, r.enstrophy0);
     return r;
 }

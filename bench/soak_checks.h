@@ -6,7 +6,8 @@
 //
 // Measures (issue 14, "Targets"):
 //   max_speed_ratio     = max over the run of Diagnostics::maxSpeed / its max over the first 10 s;
-//   energy_ratio        = max over the run of Diagnostics::energy / the initial energy;
+//   energy_ratio        = max over the run of Diagnostics::energy / the initial energy (for a negative
+//                         initial energy, which Saffman's formula gives for open tubes: 1 + rise / |E0|);
 //   max_enstrophy_ratio = max over the run of Diagnostics::enstrophy / the initial enstrophy.
 // "Initial" is the state after the first step: Diagnostics::energy and ::maxSpeed use the velocity of the
 // last step's advection, which does not exist before the first step.

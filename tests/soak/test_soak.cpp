@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <ostream>
 #include <set>
 #include <string>
 
@@ -53,6 +54,8 @@ const SoakCase kCases[] = {
     {"vortex-tube", 3000, 1000, 2000},
 };
 
+void PrintTo(const SoakCase& c, std::ostream* os) { *os << c.scene; }
+
 class Soak : public ::testing::TestWithParam<SoakCase> {};
 
 }  // namespace
@@ -71,8 +74,8 @@ TEST_P(Soak, MeetsTheLongRunTargets) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BuiltinScenes, Soak, ::testing::ValuesIn(kCases),
-                         [](const ::testing::TestParamInfo<SoakCase>& info) {
-                             std::string n = info.param.scene;
+                         [](const ::testing::TestParamInfo<SoakCase>& p) {
+                             std::string n = p.param.scene;
                              std::replace(n.begin(), n.end(), '-', '_');
                              return n;
                          });
