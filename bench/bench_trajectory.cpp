@@ -67,12 +67,8 @@ std::vector<Row> Sweep(bool quick) {
 }
 
 Status Configure(const Row& row, io::Scene* scene) {
-    Status st = PrepareDemoScene(row.scene == "thin-ring" ? "ring" : row.scene, 1, scene);
+    Status st = PrepareTrajectoryScene(row.scene, 1, scene);
     if (!st.ok()) return st;
-    if (row.scene == "thin-ring") {
-        scene->vortons.at(0).ring.coreRadius = 0.15f;
-        scene->vortons.at(0).ring.count = 8000;
-    }
     if (!(st = demo::ApplyOverride("velocity", row.method, scene)).ok()) return st;
     std::stringstream in(row.params);
     for (std::string kv; std::getline(in, kv, ';');) {

@@ -14,6 +14,17 @@ double SaffmanSpeed(double circulation, double radius, double coreRadius) {
     return circulation / (4.0 * M_PI * radius) * (std::log(8.0 * radius / coreRadius) - 0.558);
 }
 
+Status PrepareTrajectoryScene(const std::string& name, int threads, io::Scene* scene) {
+    const bool thin = name == "thin-ring";
+    Status st = PrepareDemoScene(thin ? "ring" : name, threads, scene);
+    if (!st.ok() || !thin) return st;
+    // Issue 14: "A thinner ring (delta/R = 0.15, 8000 vortons)".
+    scene->vortons.at(0).ring.coreRadius = 0.15f;
+    scene->vortons.at(0).ring.count = 8000;
+    scene->name = name;
+    return st;
+}
+
 namespace {
 
 struct Axis {
@@ -137,6 +148,11 @@ TrajectoryRun MeasureLeapfrog(const io::Scene& scene, float dt, double tEnd, int
         const Diagnostics d = sim->ComputeDiagnostics();
         if (run.steps == 1) e0 = d.energy;
         else run.energyDrift = std::max(run.energyDrift, std::abs(d.energy / e0 - 1.0));
+        // A diverging state still crosses the axial order, at random: stop counting before that.
+        if (run.energyDrift > kDivergedEnergyDrift) {
+            run.status = "Diverged(" + std::to_string(run.steps) + ")";
+            break;
+        }
         cores.Update(*sim, ax);
         const double gap = cores.s[0] - cores.s[1], t = sim->Time();
         if ((gap < 0) != (gapPrev < 0)) run.passTimes.push_back(tPrev + (t - tPrev) * gapPrev / (gapPrev - gap));

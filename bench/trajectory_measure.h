@@ -26,6 +26,10 @@ namespace vorton::bench {
 /// Saffman's translation speed of a thin Gaussian-core ring (m/s).
 double SaffmanSpeed(double circulation, double radius, double coreRadius);
 
+/// The trajectory scenes: "ring" and "leapfrog" (scenes/*.json) and "thin-ring" (the ring with delta = 0.15,
+/// 8000 vortons), with vorton-demo's defaults (PrepareDemoScene).
+Status PrepareTrajectoryScene(const std::string& name, int threads, io::Scene* scene);
+
 /// Common result of one trajectory run.
 struct TrajectoryRun {
     std::string status = "ok";  ///< "ok" or e.g. "NonFinite(432)".
@@ -45,8 +49,12 @@ struct TrajectoryRun {
 /// measure nothing here).
 TrajectoryRun MeasureRing(const io::Scene& scene, long vortons, float dt, double tStart, double tEnd);
 
+/// Leapfrog runs stop as "Diverged(step)" once |E/E0 - 1| exceeds this: the cores are no longer rings
+/// (today's engine reaches 1e11-1e22 before turning non-finite, and its last "pass-throughs" are noise).
+constexpr double kDivergedEnergyDrift = 0.5;
+
 /// Steps a two-ring scene up to tEnd (or until maxPasses pass-throughs, 0 = no limit) and records the
-/// pass-throughs; the energy window starts after the first step.
+/// pass-throughs; the energy window starts after the first step. Stops early as "Diverged(step)" (above).
 TrajectoryRun MeasureLeapfrog(const io::Scene& scene, float dt, double tEnd, int maxPasses = 0);
 
 }  // namespace vorton::bench
