@@ -148,8 +148,9 @@ TrajectoryRun MeasureLeapfrog(const io::Scene& scene, float dt, double tEnd, int
         const Diagnostics d = sim->ComputeDiagnostics();
         if (run.steps == 1) e0 = d.energy;
         else run.energyDrift = std::max(run.energyDrift, std::abs(d.energy / e0 - 1.0));
-        // A diverging state still crosses the axial order, at random: stop counting before that.
-        if (run.energyDrift > kDivergedEnergyDrift) {
+        // A diverging state still crosses the axial order, at random: stop counting before that (growth, not
+        // Euler's steady loss of energy, marks it).
+        if (run.steps > 1 && !(d.energy / e0 <= 1.0 + kDivergedEnergyGrowth && d.energy / e0 > 0.0)) {
             run.status = "Diverged(" + std::to_string(run.steps) + ")";
             break;
         }

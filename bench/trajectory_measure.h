@@ -49,9 +49,10 @@ struct TrajectoryRun {
 /// measure nothing here).
 TrajectoryRun MeasureRing(const io::Scene& scene, long vortons, float dt, double tStart, double tEnd);
 
-/// Leapfrog runs stop as "Diverged(step)" once |E/E0 - 1| exceeds this: the cores are no longer rings
-/// (today's engine reaches 1e11-1e22 before turning non-finite, and its last "pass-throughs" are noise).
-constexpr double kDivergedEnergyDrift = 0.5;
+/// Leapfrog runs stop as "Diverged(step)" once E/E0 exceeds 1 + this, or turns negative: the cores are no
+/// longer rings (today's engine reaches E/E0 = 1e11-1e22 before turning non-finite, and its last
+/// "pass-throughs" are noise). Euler's steady energy loss (-40 % over 5 s) is not divergence.
+constexpr double kDivergedEnergyGrowth = 0.5;
 
 /// Steps a two-ring scene up to tEnd (or until maxPasses pass-throughs, 0 = no limit) and records the
 /// pass-throughs; the energy window starts after the first step. Stops early as "Diverged(step)" (above).
