@@ -8,7 +8,8 @@
 //             from the --csv FILE of an earlier run with the same end time (its row has role=reference).
 // Every run starts from vorton-demo's defaults (PrepareDemoScene); a row's `params` are demo::ApplyOverride
 // settings (the CLI option names, ';'-separated) set on top, so a new setting is one line of kDevices.
-// For leapfrog rows the measured pass-throughs follow the settings after " | " (passes=N period=P).
+// For leapfrog rows the measured pass-throughs follow the settings after " | " (passes=N first=T1 period=P,
+// T1 the time of the first pass-through in s), and a failed run's status after another " | ".
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -87,7 +88,9 @@ std::string Num(double v) {
 }
 
 std::string PassInfo(const TrajectoryRun& r) {
-    return " | passes=" + std::to_string(r.passTimes.size()) + " period=" + Num(r.period);
+    return " | passes=" + std::to_string(r.passTimes.size()) +
+           " first=" + Num(r.passTimes.empty() ? std::numeric_limits<double>::quiet_NaN() : r.passTimes[0]) +
+           " period=" + Num(r.period);
 }
 
 // The reference period cached in an earlier CSV (a leapfrog row whose params contain role=reference and
