@@ -37,7 +37,11 @@ foreach(label ${labels})
         if(TARGET vorton-demo)
             add_dependencies(${target} vorton-demo)
         endif()
-        gtest_discover_tests(${target} PROPERTIES LABELS ${label} ${extra_props_${label}} DISCOVERY_TIMEOUT 60
+        set(extra ${extra_props_${label}})
+        if(target STREQUAL "soak_test_soak_checks")
+            set(extra TIMEOUT 120)  # the measures' own fast tests stay enabled
+        endif()
+        gtest_discover_tests(${target} PROPERTIES LABELS ${label} ${extra} DISCOVERY_TIMEOUT 60
             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
     endforeach()
 endforeach()
