@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <vector>
 
 #include "soak_checks.h"
 
@@ -66,40 +68,48 @@ double Along(const double c[3], const Axis& ax) {
     return (c[0] - ax.o[0]) * ax.a[0] + (c[1] - ax.o[1]) * ax.a[1] + (c[2] - ax.o[2]) * ax.a[2];
 }
 
-// Two core centres in the meridional half-plane (axial s, radius rho), tracked step to step.
-struct CoreTracker {
-    double s[2], rho[2];
+// Ring membership per vorton: by id while the population is unchanged; when the count changes (remeshing,
+// merging, splitting), every new vorton takes the label of the nearest vorton of the previous step.
+struct RingLabels {
+    std::vector<std::uint8_t> label;
+    std::vector<float> px, py, pz;  // positions of the previous step
 
-    void Update(const Simulation& sim, const Axis& ax) {
+    void Update(const Simulation& sim) {
+        const Vec3Span p = sim.VortonPositions();
+        const std::size_t n = p.size();
+        if (n != label.size()) {
+            std::vector<std::uint8_t> next(n, 0);
+            for (std::size_t i = 0; i < n; ++i) {
+                double best = std::numeric_limits<double>::infinity();
+                for (std::size_t j = 0; j < px.size(); ++j) {
+                    const double dx = p.x[i] - px[j], dy = p.y[i] - py[j], dz = p.z[i] - pz[j];
+                    const double d2 = dx * dx + dy * dy + dz * dz;
+                    if (d2 < best) {
+                        best = d2;
+                        next[i] = label[j];
+                    }
+                }
+            }
+            label.swap(next);
+        }
+        px.assign(p.x.begin(), p.x.end());
+        py.assign(p.y.begin(), p.y.end());
+        pz.assign(p.z.begin(), p.z.end());
+    }
+
+    // |alpha|-weighted axial position of each ring's vortons.
+    void Axial(const Simulation& sim, const Axis& ax, double s[2]) const {
         const Vec3Span p = sim.VortonPositions(), w = sim.VortonVorticity();
         const Span<const float> r = sim.VortonRadii();
-        const std::size_t n = p.size();
-        std::vector<double> ps(n), pr(n), pw(n);
-        for (std::size_t i = 0; i < n; ++i) {
-            const double d[3] = {p.x[i] - ax.o[0], p.y[i] - ax.o[1], p.z[i] - ax.o[2]};
-            const double along = d[0] * ax.a[0] + d[1] * ax.a[1] + d[2] * ax.a[2];
-            const double q[3] = {d[0] - along * ax.a[0], d[1] - along * ax.a[1], d[2] - along * ax.a[2]};
-            ps[i] = along;
-            pr[i] = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+        double sw[2] = {0, 0}, ss[2] = {0, 0};
+        for (std::size_t i = 0; i < p.size(); ++i) {
             const double wm = std::sqrt(double(w.x[i]) * w.x[i] + double(w.y[i]) * w.y[i] + double(w.z[i]) * w.z[i]);
-            pw[i] = wm * double(r[i]) * r[i] * r[i];  // |alpha| up to the constant 4/3 pi
+            const double a = wm * double(r[i]) * r[i] * r[i];  // |alpha| up to the constant 4/3 pi
+            const double c[3] = {p.x[i], p.y[i], p.z[i]};
+            sw[label[i]] += a;
+            ss[label[i]] += a * Along(c, ax);
         }
-        for (int it = 0; it < 3; ++it) {
-            double sw[2] = {0, 0}, ss[2] = {0, 0}, sr[2] = {0, 0};
-            for (std::size_t i = 0; i < n; ++i) {
-                double dd[2];
-                for (int k = 0; k < 2; ++k) dd[k] = (ps[i] - s[k]) * (ps[i] - s[k]) + (pr[i] - rho[k]) * (pr[i] - rho[k]);
-                const int k = dd[1] < dd[0] ? 1 : 0;
-                sw[k] += pw[i];
-                ss[k] += pw[i] * ps[i];
-                sr[k] += pw[i] * pr[i];
-            }
-            for (int k = 0; k < 2; ++k)
-                if (sw[k] > 0) {
-                    s[k] = ss[k] / sw[k];
-                    rho[k] = sr[k] / sw[k];
-                }
-        }
+        for (int k = 0; k < 2; ++k) s[k] = sw[k] > 0 ? ss[k] / sw[k] : 0.0;
     }
 };
 
@@ -135,14 +145,26 @@ TrajectoryRun MeasureLeapfrog(const io::Scene& scene, float dt, double tEnd, int
     auto sim = Create(scene, -1, &run);
     if (!sim) return run;
     const Axis ax = RingAxis(scene.vortons.at(0));
-    CoreTracker cores;
-    for (int k = 0; k < 2; ++k) {
-        const io::VortonDistribution& d = scene.vortons.at(std::size_t(k));
-        const double c[3] = {d.ring.center.x, d.ring.center.y, d.ring.center.z};
-        cores.s[k] = Along(c, ax);
-        cores.rho[k] = d.ring.radius;
+    // The first ring's vortons come first (ids in distribution order, io::BuildParticles).
+    RingLabels rings;
+    {
+        io::Scene first = scene;
+        first.vortons.resize(1);
+        first.tracers.clear();
+        std::vector<VortonDesc> v;
+        std::vector<Vec3> t;
+        io::BuildParticles(first, -1, -1, &v, &t);
+        rings.label.assign(sim->VortonCount(), 1);
+        std::fill(rings.label.begin(), rings.label.begin() + std::min(v.size(), rings.label.size()), 0);
+        rings.Update(*sim);
     }
-    double msSum = 0, e0 = 0, gapPrev = cores.s[0] - cores.s[1], tPrev = 0;
+    double gapPrev = 0;
+    {
+        double s0[2];
+        rings.Axial(*sim, ax, s0);
+        gapPrev = s0[0] - s0[1];
+    }
+    double msSum = 0, e0 = 0, tPrev = 0;
     while (sim->Time() < tEnd - 0.5 * dt) {
         if (!TimedStep(*sim, dt, &run, &msSum)) break;
         const Diagnostics d = sim->ComputeDiagnostics();
@@ -154,8 +176,10 @@ TrajectoryRun MeasureLeapfrog(const io::Scene& scene, float dt, double tEnd, int
             run.status = "Diverged(" + std::to_string(run.steps) + ")";
             break;
         }
-        cores.Update(*sim, ax);
-        const double gap = cores.s[0] - cores.s[1], t = sim->Time();
+        rings.Update(*sim);
+        double sr[2];
+        rings.Axial(*sim, ax, sr);
+        const double gap = sr[0] - sr[1], t = sim->Time();
         if ((gap < 0) != (gapPrev < 0)) run.passTimes.push_back(tPrev + (t - tPrev) * gapPrev / (gapPrev - gap));
         gapPrev = gap;
         tPrev = t;

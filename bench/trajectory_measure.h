@@ -6,14 +6,15 @@
 // U = Gamma / (4 pi R) (ln(8R/delta) - 0.558) (Saffman 1970; 0.997 m/s for R = 1, delta = 0.2, Gamma = 4).
 // Energy drift: max over the window of |E/E0 - 1| with E = Diagnostics::energy, E0 its value at tStart.
 //
-// Leapfrog pass-throughs: the two rings are tracked in the meridional half-plane (s, rho) = (axial
-// coordinate, distance from the axis), which needs no particle ids and so survives remeshing, merging or
-// splitting of vortons. Each ring is a core centre in that plane; every step each vorton is assigned to the
-// nearer of the two centres of the previous step and the centres are recomputed as |alpha|-weighted means
-// (three such Lloyd iterations). At a pass-through the cores are separated radially, when their radii cross
-// they are separated axially, so the nearest-centre assignment never confuses them while the cores stay
-// apart. A pass-through is a sign change of s_A - s_B (time interpolated linearly between steps); the
-// period is the time for both rings to pass once, 2 (t_last - t_first) / (passes - 1).
+// Leapfrog pass-throughs: each vorton belongs to one ring, by id (the first ring's vortons come first);
+// when the vorton count changes (remeshing, merging, splitting: ids are not preserved) every new vorton
+// takes the ring of the nearest vorton of the previous step, so the labels stay attached to the fluid.
+// The rings' axial positions are the |alpha|-weighted means of their vortons; a pass-through is a sign
+// change of s_A - s_B (time interpolated linearly between steps); the period is the time for both rings to
+// pass once, 2 (t_last - t_first) / (passes - 1). Tried and dropped: tracking two core centres in the
+// meridional plane (s, rho) by nearest-centre (2-means) assignment, which needs no ids: the cores are
+// elongated and close at a pass-through, the assignment fed back on the centres, and it found the first
+// pass-through 0.1 s late and missed the second (id labels: 0.41 s and 1.0 s in scenes/leapfrog.json).
 #pragma once
 
 #include <string>
