@@ -164,6 +164,9 @@ TrajectoryRun MeasureLeapfrog(const io::Scene& scene, float dt, double tEnd, int
         rings.Axial(*sim, ax, s0);
         gapPrev = s0[0] - s0[1];
     }
+    const double hysteresis = 0.5 * scene.vortons[0].ring.coreRadius;
+    int side = gapPrev > 0 ? 1 : -1;
+    double lastCross = 0;
     double msSum = 0, e0 = 0, tPrev = 0;
     while (sim->Time() < tEnd - 0.5 * dt) {
         if (!TimedStep(*sim, dt, &run, &msSum)) break;
@@ -180,7 +183,13 @@ TrajectoryRun MeasureLeapfrog(const io::Scene& scene, float dt, double tEnd, int
         double sr[2];
         rings.Axial(*sim, ax, sr);
         const double gap = sr[0] - sr[1], t = sim->Time();
-        if ((gap < 0) != (gapPrev < 0)) run.passTimes.push_back(tPrev + (t - tPrev) * gapPrev / (gapPrev - gap));
+        // Hysteresis: side by side at a pass-through, the order may flicker for a few steps; a pass counts
+        // once the gap exceeds half a core radius on the other side, at its last zero crossing.
+        if ((gap < 0) != (gapPrev < 0)) lastCross = tPrev + (t - tPrev) * gapPrev / (gapPrev - gap);
+        if (std::abs(gap) > hysteresis && (gap > 0) != (side > 0)) {
+            run.passTimes.push_back(lastCross);
+            side = gap > 0 ? 1 : -1;
+        }
         gapPrev = gap;
         tPrev = t;
         if (maxPasses > 0 && int(run.passTimes.size()) >= maxPasses) break;

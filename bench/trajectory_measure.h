@@ -10,7 +10,8 @@
 // when the vorton count changes (remeshing, merging, splitting: ids are not preserved) every new vorton
 // takes the ring of the nearest vorton of the previous step, so the labels stay attached to the fluid.
 // The rings' axial positions are the |alpha|-weighted means of their vortons; a pass-through is a sign
-// change of s_A - s_B (time interpolated linearly between steps); the period is the time for both rings to
+// change of s_A - s_B (time interpolated linearly between steps; counted once the gap exceeds half the
+// first ring's core radius on the other side, so a flickering order at a slow pass counts once); the period is the time for both rings to
 // pass once, 2 (t_last - t_first) / (passes - 1). Tried and dropped: tracking two core centres in the
 // meridional plane (s, rho) by nearest-centre (2-means) assignment, which needs no ids: the cores are
 // elongated and close at a pass-through, the assignment fed back on the centres, and it found the first
