@@ -8,8 +8,8 @@
 //             from the --csv FILE of an earlier run with the same end time (its row has role=reference).
 // Every run starts from vorton-demo's defaults (PrepareDemoScene); a row's `params` are demo::ApplyOverride
 // settings (the CLI option names, ';'-separated) set on top, so a new setting is one line of kDevices.
-// For leapfrog rows the measured pass-throughs follow the settings after " | " (passes=N first=T1 period=P,
-// T1 the time of the first pass-through in s), and a failed run's status after another " | ".
+// For leapfrog rows the measured pass-throughs follow the settings after " | " (passes=N at=T1/T2/...
+// period=P, the pass-through times in s), and a failed run's status after another " | ".
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -88,8 +88,9 @@ std::string Num(double v) {
 }
 
 std::string PassInfo(const TrajectoryRun& r) {
-    return " | passes=" + std::to_string(r.passTimes.size()) +
-           " first=" + Num(r.passTimes.empty() ? std::numeric_limits<double>::quiet_NaN() : r.passTimes[0]) +
+    std::string at;
+    for (const double t : r.passTimes) at += (at.empty() ? "" : "/") + Num(t);
+    return " | passes=" + std::to_string(r.passTimes.size()) + " at=" + (at.empty() ? "none" : at) +
            " period=" + Num(r.period);
 }
 
