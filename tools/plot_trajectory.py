@@ -8,7 +8,8 @@
             speed error, ring energy drift, leapfrog period error), |error| against ms per step (log-log),
             marker = velocity method, colour = integrator, the Pareto front (no other run is both cheaper
             and more accurate) drawn as a step line. Runs without a value (non-finite before the window
-            ended, fewer than two pass-throughs) are counted in the panel title.
+            ended, fewer than two pass-throughs) are counted in the panel title; runs that stopped early
+            (Diverged, NonFinite) but have a value are drawn hollow and kept off the front.
 """
 import csv
 import math
@@ -44,6 +45,16 @@ def integrator(r):
     return "?"
 
 
+def failed(r):
+    """Diverged(...) / NonFinite(...) after the settings: the value is plotted hollow, off the front."""
+    return any(p.split("(")[0] in ("Diverged", "NonFinite", "Invalid", "CapacityReached") for p in r["params"].split(" | ")[1:])
+
+
+def dt_label(dt):
+    inv = 1.0 / float(dt)
+    return "1/%d" % round(inv) if abs(inv - round(inv)) < 0.01 * inv else dt
+
+
 def value(r, key):
     try:
         v = float(r[key])
@@ -77,28 +88,34 @@ for ax, (scene, key, title) in zip(axes.flat, panels):
     for (method, integ), ps in sorted(by.items()):
         if integ not in colours:
             colours[integ] = "C%d" % len(colours)
-        ax.scatter([p[0] for p in ps], [p[1] for p in ps], marker=markers.get(method, "x"), color=colours[integ],
+        ok = [p for p in ps if not failed(p[2])]
+        bad = [p for p in ps if failed(p[2])]
+        ax.scatter([p[0] for p in ok], [p[1] for p in ok], marker=markers.get(method, "x"), color=colours[integ],
                    s=40, label=f"{method} {integ}")
+        if bad:
+            ax.scatter([p[0] for p in bad], [p[1] for p in bad], marker=markers.get(method, "x"), s=40,
+                       facecolors="none", edgecolors=colours[integ])
         for ms, err, r in ps:
-            note = "dt=%s" % r["dt"] + ("" if scene == "leapfrog" else " N=%s" % r["vortons"])
+            note = "dt=%s" % dt_label(r["dt"]) + ("" if scene == "leapfrog" else " N=%s" % r["vortons"])
+            if failed(r):
+                note += " (diverged)"
             extra = settings(r).split(";")[1:]
             if extra:
                 note += " " + " ".join(extra)
             ax.annotate(note, (ms, err), fontsize=5.5, xytext=(3, 2), textcoords="offset points")
     # Pareto front: sorted by cost, keep each run more accurate than every cheaper one.
     front, best = [], float("inf")
-    for ms, err, _ in sorted(pts, key=lambda p: (p[0], p[1])):
+    for ms, err, _ in sorted((p for p in pts if not failed(p[2])), key=lambda p: (p[0], p[1])):
         if err < best:
             front.append((ms, err))
             best = err
     if front:
         ax.step([p[0] for p in front], [p[1] for p in front], where="post", color="k", lw=1.0, alpha=0.6,
                 label="Pareto front")
-    if key != "energy_drift":
-        ax.axhline(0.03, color="grey", lw=0.8, ls="--", label="3 % target")
+    ax.axhline(0.03, color="grey", lw=0.8, ls="--", label="3 % target" if key != "period_error" else "3 %")
     ax.set_xscale("log")
     ax.set_yscale("log")
-    ax.set_xlabel("ms per step")
+    ax.set_xlabel("ms per step (threads and machine load: docs/results/README.md)")
     ax.set_ylabel("|error|")
     ax.set_title(title + (f"\n({missing} runs without a value: non-finite or < 2 pass-throughs)" if missing else ""),
                  fontsize=9)
