@@ -233,7 +233,9 @@ TEST(DemoRender, BadOutputSettingsExitTwoAndWriteNothing) {
         {"--compare tree-grid:mollify=banana --frames " + fresh, "banana"},
     };
     for (const Case& c : cases) {
-        const test::CliResult r = test::RunCli(kRing + " " + c.args);
+        // --compare draws no tracers and renders no frame sequence: kRing without --tracers and --every.
+        const std::string run = c.args.rfind("--compare", 0) == 0 ? "--scene ring --vortons 600 --steps 6 --quiet" : kRing;
+        const test::CliResult r = test::RunCli(run + " " + c.args);
         EXPECT_EQ(r.exitCode, 2) << c.args << "\n" << r.err;
         EXPECT_TRUE(Contains(r.err, c.expect)) << c.args << " -> " << r.err;
         EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one-line message: " << r.err;
@@ -251,9 +253,10 @@ TEST(DemoRender, BadOutputSettingsExitTwoAndWriteNothing) {
         EXPECT_TRUE(Listing(ro).empty());
         fs::permissions(ro, fs::perms::owner_all);
     }
-    // --no-render keeps its meaning: nothing is written, not even the directory.
+    // --frames with --no-render could have no effect: refused (exit 2, naming both), nothing is written.
     const test::CliResult r = test::RunCli(kRing + " --no-render --frames " + fresh);
-    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_TRUE(Contains(r.err, "--frames " + fresh + ": no effect with --no-render")) << r.err;
     EXPECT_FALSE(fs::exists(fresh));
     fs::remove_all(base);
 }
