@@ -6,8 +6,8 @@
 //   leapfrog  (scenes/leapfrog.json): pass-throughs and their period (trajectory_measure.h) against a
 //             converged reference run (direct-vortons, midpoint, dt = 1/120) computed first, or read back
 //             from the --csv FILE of an earlier run with the same end time (its row has role=reference).
-// Every run starts from vorton-demo's defaults (PrepareDemoScene); a row's `params` are demo::ApplyOverride
-// settings (the CLI option names, ';'-separated) set on top, so a new setting is one line of kDevices.
+// Every run starts from vorton-demo's defaults (PrepareDemoScene); a row's `params` are vorton-demo setting
+// flags (ApplySetting: the CLI option names, ';'-separated) set on top, so a new setting is one line of kDevices.
 // For leapfrog rows the measured pass-throughs follow the settings after " | " (passes=N at=T1/T2/...
 // period=P, the pass-through times in s), and a failed run's status after another " | ".
 #include <cmath>
@@ -17,7 +17,6 @@
 #include <sstream>
 
 #include "bench_common.h"
-#include "cli.h"
 #include "soak_checks.h"
 #include "trajectory_measure.h"
 
@@ -25,7 +24,7 @@ namespace vorton::bench {
 
 namespace {
 
-// Stability-device settings to sweep, one line each (demo::ApplyOverride keys, ';'-separated); "" = the
+// Stability-device settings to sweep, one line each (vorton-demo setting flags, ';'-separated); "" = the
 // defaults. E.g. add "remesh=5" or "relaxation=0.3;remesh=5" once those settings exist.
 const char* const kDevices[] = {
     "",
@@ -70,12 +69,12 @@ std::vector<Row> Sweep(bool quick) {
 Status Configure(const Row& row, io::Scene* scene) {
     Status st = PrepareTrajectoryScene(row.scene, 1, scene);
     if (!st.ok()) return st;
-    if (!(st = demo::ApplyOverride("velocity", row.method, scene)).ok()) return st;
+    if (!(st = ApplySetting("velocity", row.method, scene)).ok()) return st;
     std::stringstream in(row.params);
     for (std::string kv; std::getline(in, kv, ';');) {
         const std::size_t eq = kv.find('=');
         if (eq == std::string::npos) return Status::Invalid("trajectory sweep: " + kv + ": expected key=value");
-        if (!(st = demo::ApplyOverride(kv.substr(0, eq), kv.substr(eq + 1), scene)).ok()) return st;
+        if (!(st = ApplySetting(kv.substr(0, eq), kv.substr(eq + 1), scene)).ok()) return st;
     }
     return Validate(scene->settings);
 }

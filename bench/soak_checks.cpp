@@ -22,8 +22,14 @@ Status PrepareDemoScene(const std::string& name, int threads, io::Scene* scene) 
     if (!st.ok()) return st;
     // Exactly what vorton-demo does with no flags (adaptive sub-stepping on, ...), plus --threads.
     demo::Options o;
-    o.threads = threads;
-    return demo::ApplyOptions(o, scene);
+    o.settings.emplace_back(demo::FindSettingFlag("threads"), std::to_string(threads));
+    return demo::ApplyOptions(o, scene, false);
+}
+
+Status ApplySetting(const std::string& key, const std::string& value, io::Scene* scene) {
+    const demo::SettingFlag* f = demo::FindSettingFlag(key);
+    if (!f || !f->value) return Status::Invalid(key + "=" + value + ": not a vorton-demo setting flag with a value");
+    return f->apply("--" + key, value, scene);
 }
 
 namespace {

@@ -69,6 +69,10 @@ bool IsForced(const io::Scene& scene);
 /// Loads a built-in scene (or file) and applies vorton-demo's defaults beyond the scene file.
 Status PrepareDemoScene(const std::string& name, int threads, io::Scene* scene);
 
+/// Sets one vorton-demo setting flag (its name without dashes, e.g. velocity, integrator, mollify, theta)
+/// on the scene, as `vorton-demo --KEY VALUE` would; the error names the flag and the value.
+Status ApplySetting(const std::string& key, const std::string& value, io::Scene* scene);
+
 /// Runs the scene; stops at the first failed step. `onSample` (may be empty) receives the series.
 SoakResult RunSoak(const std::string& name, const SoakRun& run,
                    const std::function<void(const SoakSample&)>& onSample = {}, const SoakBounds& bounds = {});
