@@ -49,8 +49,8 @@ int RunSoakBench(const BenchArgs& a) {
         }
         csv << SoakCsvHeader() << "\n";
     }
-    std::printf("# soak: %d steps per scene, %d thread(s), demo defaults (adaptive sub-stepping)\n%s\n", run.steps,
-                run.threads, SoakCsvHeader());
+    std::printf("# soak: %d steps per scene, %d thread(s), demo defaults (adaptive sub-stepping)\n%s\n",
+                run.steps, run.threads, SoakCsvHeader());
     std::fflush(stdout);
     std::vector<std::string> summary;
     for (const std::string& name : scenes) {
@@ -66,8 +66,8 @@ int RunSoakBench(const BenchArgs& a) {
             series.precision(9);
         }
         const SoakResult r = RunSoak(name, run, [&](const SoakSample& s) {
-            series << s.step << ',' << s.time << ',' << s.energy << ',' << s.enstrophy << ',' << s.maxSpeed << ','
-                   << s.vortons << '\n';
+            series << s.step << ',' << s.time << ',' << s.energy << ',' << s.enstrophy << ',' << s.maxSpeed
+                   << ',' << s.vortons << '\n';
         });
         if (r.status == "Invalid(0)") {
             std::fprintf(stderr, "vorton-bench: %s: %s\n", name.c_str(), r.message.c_str());
@@ -78,7 +78,8 @@ int RunSoakBench(const BenchArgs& a) {
         std::fflush(stdout);
         if (csv.is_open()) csv << line << "\n" << std::flush;
         const std::vector<std::string> fail = CheckSoak(r);
-        std::string s = (fail.empty() ? "# PASS " : "# FAIL ") + r.scene + (r.forced ? " (forced)" : " (unforced)");
+        std::string s =
+            (fail.empty() ? "# PASS " : "# FAIL ") + r.scene + (r.forced ? " (forced)" : " (unforced)");
         for (const std::string& f : fail) s += "; " + f;
         summary.push_back(s);
     }

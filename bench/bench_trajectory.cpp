@@ -7,9 +7,9 @@
 //             converged reference run (direct-vortons, midpoint, dt = 1/120) computed first, or read back
 //             from the --csv FILE of an earlier run with the same end time (its row has role=reference).
 // Every run starts from vorton-demo's defaults (PrepareDemoScene); a row's `params` are vorton-demo setting
-// flags (ApplySetting: the CLI option names, ';'-separated) set on top, so a new setting is one line of kDevices.
-// For leapfrog rows the measured pass-throughs follow the settings after " | " (passes=N at=T1/T2/...
-// period=P, the pass-through times in s), and a failed run's status after another " | ".
+// flags (ApplySetting: the CLI option names, ';'-separated) set on top, so a new setting is one line of
+// kDevices. For leapfrog rows the measured pass-throughs follow the settings after " | " (passes=N
+// at=T1/T2/... period=P, the pass-through times in s), and a failed run's status after another " | ".
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -58,7 +58,8 @@ std::vector<Row> Sweep(bool quick) {
         for (const char* method : kMethods)
             for (const std::string& integrator : Integrators())
                 for (const float dt : {1.0f / 30.0f, 1.0f / 60.0f}) {
-                    std::string params = "integrator=" + integrator + (*device ? std::string(";") + device : "");
+                    std::string params =
+                        "integrator=" + integrator + (*device ? std::string(";") + device : "");
                     for (const long n : ringCounts) rows.push_back({"ring", method, params, n, dt});
                     rows.push_back({"thin-ring", method, params, 8000, dt});
                     rows.push_back({"leapfrog", method, params, -1, dt});
@@ -73,7 +74,8 @@ Status Configure(const Row& row, io::Scene* scene) {
     std::stringstream in(row.params);
     for (std::string kv; std::getline(in, kv, ';');) {
         const std::size_t eq = kv.find('=');
-        if (eq == std::string::npos) return Status::Invalid("trajectory sweep: " + kv + ": expected key=value");
+        if (eq == std::string::npos)
+            return Status::Invalid("trajectory sweep: " + kv + ": expected key=value");
         if (!(st = ApplySetting(kv.substr(0, eq), kv.substr(eq + 1), scene)).ok()) return st;
     }
     return Validate(scene->settings);
@@ -114,15 +116,19 @@ int RunTrajectory(const BenchArgs& a) {
     const double leapEnd = quick ? 12.0 : 30.0;
     const int maxPasses = quick ? 3 : 5;
     const double saffman02 = SaffmanSpeed(4.0, 1.0, 0.2), saffman015 = SaffmanSpeed(4.0, 1.0, 0.15);
-    std::printf("# trajectory: ring window %.2g-%.2g s (Saffman %.4f m/s; thin %.4f m/s), leapfrog up to %.3g s or %d "
-                "pass-throughs, %d thread(s)\n",
-                tStart, tEnd, saffman02, saffman015, leapEnd, maxPasses, threads);
+    std::printf(
+        "# trajectory: ring window %.2g-%.2g s (Saffman %.4f m/s; thin %.4f m/s), leapfrog up to %.3g s or "
+        "%d "
+        "pass-throughs, %d thread(s)\n",
+        tStart, tEnd, saffman02, saffman015, leapEnd, maxPasses, threads);
 
     // The converged leapfrog reference first (cached in the CSV of an earlier run with the same length).
     Row ref{"leapfrog", "direct-vortons", "integrator=midpoint", -1, 1.0f / 120.0f};
-    const std::string refKey = "role=reference;t_end=" + Num(leapEnd) + ";max_passes=" + std::to_string(maxPasses);
+    const std::string refKey =
+        "role=reference;t_end=" + Num(leapEnd) + ";max_passes=" + std::to_string(maxPasses);
     std::string refLine;
-    double refPeriod = a.csv.empty() ? std::numeric_limits<double>::quiet_NaN() : CachedReference(a.csv, refKey);
+    double refPeriod =
+        a.csv.empty() ? std::numeric_limits<double>::quiet_NaN() : CachedReference(a.csv, refKey);
     io::Scene scene;
     Status st;
     if (std::isfinite(refPeriod)) {
@@ -138,11 +144,12 @@ int RunTrajectory(const BenchArgs& a) {
         scene.settings.threads = threads;
         const TrajectoryRun r = MeasureLeapfrog(scene, ref.dt, leapEnd, maxPasses);
         refPeriod = r.period;
-        std::printf("# leapfrog reference: %s after %d steps, %zu pass-throughs, period %.5g s\n", r.status.c_str(),
-                    r.steps, r.passTimes.size(), r.period);
+        std::printf("# leapfrog reference: %s after %d steps, %zu pass-throughs, period %.5g s\n",
+                    r.status.c_str(), r.steps, r.passTimes.size(), r.period);
         refLine = "leapfrog," + ref.method + "," + ref.params + ";" + refKey + PassInfo(r) + "," +
-                  std::to_string(r.vortons) + "," + Num(ref.dt) + "," + std::to_string(r.steps) + "," + Num(r.msStep) +
-                  ",nan," + Num(r.energyDrift) + "," + (std::isfinite(r.period) ? "0" : "nan");
+                  std::to_string(r.vortons) + "," + Num(ref.dt) + "," + std::to_string(r.steps) + "," +
+                  Num(r.msStep) + ",nan," + Num(r.energyDrift) + "," +
+                  (std::isfinite(r.period) ? "0" : "nan");
     }
 
     const char* header = "scene,method,params,vortons,dt,steps,ms_step,speed_error,energy_drift,period_error";
@@ -168,9 +175,10 @@ int RunTrajectory(const BenchArgs& a) {
             if (r.status == "ok") speedError = Num(r.speed / u - 1.0);
         }
         if (r.status != "ok") params += " | " + r.status;
-        const std::string line = row.scene + "," + row.method + "," + params + "," + std::to_string(r.vortons) + "," +
-                                 Num(row.dt) + "," + std::to_string(r.steps) + "," + Num(r.msStep) + "," + speedError +
-                                 "," + Num(r.energyDrift) + "," + periodError;
+        const std::string line = row.scene + "," + row.method + "," + params + "," +
+                                 std::to_string(r.vortons) + "," + Num(row.dt) + "," +
+                                 std::to_string(r.steps) + "," + Num(r.msStep) + "," + speedError + "," +
+                                 Num(r.energyDrift) + "," + periodError;
         std::printf("%s\n", line.c_str());
         std::fflush(stdout);
         lines.push_back(line);

@@ -28,30 +28,43 @@ Status PrepareDemoScene(const std::string& name, int threads, io::Scene* scene) 
 
 Status ApplySetting(const std::string& key, const std::string& value, io::Scene* scene) {
     const demo::SettingFlag* f = demo::FindSettingFlag(key);
-    if (!f || !f->value) return Status::Invalid(key + "=" + value + ": not a vorton-demo setting flag with a value");
+    if (!f || !f->value)
+        return Status::Invalid(key + "=" + value + ": not a vorton-demo setting flag with a value");
     return f->apply("--" + key, value, scene);
 }
 
 namespace {
 
-double Ratio(double a, double b) { return b > 0 ? a / b : std::numeric_limits<double>::quiet_NaN(); }
+double Ratio(double a, double b) {
+    return b > 0 ? a / b : std::numeric_limits<double>::quiet_NaN();
+}
 
 }  // namespace
 
 std::string StepFailure(StatusCode c, int step) {
     const char* name = "Unknown";
     switch (c) {
-        case StatusCode::Ok: name = "ok"; break;
-        case StatusCode::InvalidArgument: name = "Invalid"; break;
-        case StatusCode::CapacityReached: name = "CapacityReached"; break;
-        case StatusCode::NonFinite: name = "NonFinite"; break;
-        case StatusCode::IoError: name = "IoError"; break;
+        case StatusCode::Ok:
+            name = "ok";
+            break;
+        case StatusCode::InvalidArgument:
+            name = "Invalid";
+            break;
+        case StatusCode::CapacityReached:
+            name = "CapacityReached";
+            break;
+        case StatusCode::NonFinite:
+            name = "NonFinite";
+            break;
+        case StatusCode::IoError:
+            name = "IoError";
+            break;
     }
     return std::string(name) + "(" + std::to_string(step) + ")";
 }
 
-SoakResult RunSoak(const std::string& name, const SoakRun& run, const std::function<void(const SoakSample&)>& onSample,
-                   const SoakBounds& bounds) {
+SoakResult RunSoak(const std::string& name, const SoakRun& run,
+                   const std::function<void(const SoakSample&)>& onSample, const SoakBounds& bounds) {
     SoakResult r;
     r.scene = name;
     r.stepsRequested = run.steps;
@@ -92,9 +105,9 @@ SoakResult RunSoak(const std::string& name, const SoakRun& run, const std::funct
     r.vortonsFinal = sim->VortonCount();
     r.msStepMean = r.stepsCompleted > 0 ? msSum / r.stepsCompleted : 0.0;
     r.maxSpeedRatio = Ratio(maxSpeed, r.speedReference);
-    // 1 + (max E - E0) / |E0|: max E / E0 for a positive E0. Saffman's E = Sum u . (x cross alpha) is negative
-    // for some vorticity fields that are not closed loops (crossed-tubes); the rise is then measured against
-    // the magnitude, so "never above 1.1" still means "never more than 10 % of E0 above E0".
+    // 1 + (max E - E0) / |E0|: max E / E0 for a positive E0. Saffman's E = Sum u . (x cross alpha) is
+    // negative for some vorticity fields that are not closed loops (crossed-tubes); the rise is then measured
+    // against the magnitude, so "never above 1.1" still means "never more than 10 % of E0 above E0".
     r.energyRatio = 1.0 + Ratio(maxEnergy - r.energy0, std::abs(r.energy0));
     r.maxEnstrophyRatio = Ratio(maxEnstrophy, r.enstrophy0);
     return r;
@@ -103,31 +116,37 @@ SoakResult RunSoak(const std::string& name, const SoakRun& run, const std::funct
 std::vector<std::string> CheckSoak(const SoakResult& r, const SoakBounds& b) {
     std::vector<std::string> fail;
     char line[256];
-    if (r.status != "ok") fail.push_back("status " + r.status + " after " + std::to_string(r.stepsCompleted) + " steps: " + r.message);
+    if (r.status != "ok")
+        fail.push_back("status " + r.status + " after " + std::to_string(r.stepsCompleted) +
+                       " steps: " + r.message);
     else if (r.stepsCompleted < r.stepsRequested)
-        fail.push_back("completed " + std::to_string(r.stepsCompleted) + " of " + std::to_string(r.stepsRequested) + " steps");
-    // NaN ratios (nothing moved in the first 10 s, or no positive initial energy) fail: the check cannot pass.
+        fail.push_back("completed " + std::to_string(r.stepsCompleted) + " of " +
+                       std::to_string(r.stepsRequested) + " steps");
+    // NaN ratios (nothing moved in the first 10 s, or no positive initial energy) fail: the check cannot
+    // pass.
     if (!(r.maxSpeedRatio <= b.maxSpeedRatio)) {
-        std::snprintf(line, sizeof line, "max speed ratio %.3g above %.3g (first-10-s max %.3g m/s)", r.maxSpeedRatio,
-                      b.maxSpeedRatio, r.speedReference);
+        std::snprintf(line, sizeof line, "max speed ratio %.3g above %.3g (first-10-s max %.3g m/s)",
+                      r.maxSpeedRatio, b.maxSpeedRatio, r.speedReference);
         fail.push_back(line);
     }
     if (!r.forced && !(r.energyRatio <= b.energyRatio)) {
-        std::snprintf(line, sizeof line, "energy ratio %.4g above %.3g (unforced scene, E0 = %.4g)", r.energyRatio,
-                      b.energyRatio, r.energy0);
+        std::snprintf(line, sizeof line, "energy ratio %.4g above %.3g (unforced scene, E0 = %.4g)",
+                      r.energyRatio, b.energyRatio, r.energy0);
         fail.push_back(line);
     }
     return fail;
 }
 
 const char* SoakCsvHeader() {
-    return "scene,steps_completed,status,max_speed_ratio,energy_ratio,max_enstrophy_ratio,vortons_final,ms_step_mean";
+    return "scene,steps_completed,status,max_speed_ratio,energy_ratio,max_enstrophy_ratio,vortons_final,ms_"
+           "step_mean";
 }
 
 std::string SoakCsvLine(const SoakResult& r) {
     char b[512];
-    std::snprintf(b, sizeof b, "%s,%d,%s,%.6g,%.6g,%.6g,%zu,%.4g", r.scene.c_str(), r.stepsCompleted, r.status.c_str(),
-                  r.maxSpeedRatio, r.energyRatio, r.maxEnstrophyRatio, r.vortonsFinal, r.msStepMean);
+    std::snprintf(b, sizeof b, "%s,%d,%s,%.6g,%.6g,%.6g,%zu,%.4g", r.scene.c_str(), r.stepsCompleted,
+                  r.status.c_str(), r.maxSpeedRatio, r.energyRatio, r.maxEnstrophyRatio, r.vortonsFinal,
+                  r.msStepMean);
     return b;
 }
 

@@ -26,9 +26,9 @@ namespace vorton::bench {
 /// never above 5x its maximum over the first 10 s, and, for scenes without forcing, energy never above
 /// 1.1x its initial value").
 struct SoakBounds {
-    double maxSpeedRatio = 5.0;   ///< Issue 14: max speed never above 5x its first-10-s maximum.
-    double energyRatio = 1.1;     ///< Issue 14: unforced scenes' energy never above 1.1x the initial.
-    double speedWindow = 10.0;    ///< s of simulated time that define the reference max speed.
+    double maxSpeedRatio = 5.0;  ///< Issue 14: max speed never above 5x its first-10-s maximum.
+    double energyRatio = 1.1;    ///< Issue 14: unforced scenes' energy never above 1.1x the initial.
+    double speedWindow = 10.0;   ///< s of simulated time that define the reference max speed.
 };
 
 /// One sample of the per-scene time series (`--series`).
@@ -44,12 +44,12 @@ struct SoakResult {
     int stepsCompleted = 0;
     std::string status = "ok";  ///< "ok", or "NonFinite(step)", "CapacityReached(step)", "Invalid(step)", ...
     std::string message;        ///< The library's message of a failed step (names step and stage).
-    bool forced = false;        ///< Bodies, emitters, buoyancy or combustion (the energy bound does not apply).
+    bool forced = false;  ///< Bodies, emitters, buoyancy or combustion (the energy bound does not apply).
     double maxSpeedRatio = 0, energyRatio = 0, maxEnstrophyRatio = 0;
     double speedReference = 0;  ///< Max speed over the first SoakBounds::speedWindow seconds (m/s).
     double energy0 = 0, enstrophy0 = 0;
     std::size_t vortonsFinal = 0;
-    double msStepMean = 0;      ///< Mean wall time of Simulation::Step (ms).
+    double msStepMean = 0;  ///< Mean wall time of Simulation::Step (ms).
 };
 
 /// Per-scene run settings: steps and rescaled counts (-1 = the scene's own, as vorton-demo --vortons).
@@ -75,7 +75,8 @@ Status ApplySetting(const std::string& key, const std::string& value, io::Scene*
 
 /// Runs the scene; stops at the first failed step. `onSample` (may be empty) receives the series.
 SoakResult RunSoak(const std::string& name, const SoakRun& run,
-                   const std::function<void(const SoakSample&)>& onSample = {}, const SoakBounds& bounds = {});
+                   const std::function<void(const SoakSample&)>& onSample = {},
+                   const SoakBounds& bounds = {});
 
 /// Issue 14's checks; returns one line per violated target (empty = pass).
 std::vector<std::string> CheckSoak(const SoakResult& r, const SoakBounds& bounds = {});

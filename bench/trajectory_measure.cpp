@@ -34,7 +34,8 @@ struct Axis {
 };
 
 Axis RingAxis(const io::VortonDistribution& d) {
-    Axis ax{{d.ring.center.x, d.ring.center.y, d.ring.center.z}, {d.ring.axis.x, d.ring.axis.y, d.ring.axis.z}};
+    Axis ax{{d.ring.center.x, d.ring.center.y, d.ring.center.z},
+            {d.ring.axis.x, d.ring.axis.y, d.ring.axis.z}};
     const double n = std::sqrt(ax.a[0] * ax.a[0] + ax.a[1] * ax.a[1] + ax.a[2] * ax.a[2]);
     for (double& c : ax.a) c /= n;
     return ax;
@@ -46,8 +47,10 @@ std::unique_ptr<Simulation> Create(const io::Scene& scene, long vortons, Traject
     s.tracers.clear();
     Status st;
     auto sim = io::CreateSimulation(s, vortons, -1, &st);
-    if (!sim) run->status = "Invalid(0): " + st.message;
-    else run->vortons = sim->VortonCount();
+    if (!sim)
+        run->status = "Invalid(0): " + st.message;
+    else
+        run->vortons = sim->VortonCount();
     return sim;
 }
 
@@ -103,7 +106,8 @@ struct RingLabels {
         const Span<const float> r = sim.VortonRadii();
         double sw[2] = {0, 0}, ss[2] = {0, 0};
         for (std::size_t i = 0; i < p.size(); ++i) {
-            const double wm = std::sqrt(double(w.x[i]) * w.x[i] + double(w.y[i]) * w.y[i] + double(w.z[i]) * w.z[i]);
+            const double wm =
+                std::sqrt(double(w.x[i]) * w.x[i] + double(w.y[i]) * w.y[i] + double(w.z[i]) * w.z[i]);
             const double a = wm * double(r[i]) * r[i] * r[i];  // |alpha| up to the constant 4/3 pi
             const double c[3] = {p.x[i], p.y[i], p.z[i]};
             sw[label[i]] += a;
@@ -171,8 +175,10 @@ TrajectoryRun MeasureLeapfrog(const io::Scene& scene, float dt, double tEnd, int
     while (sim->Time() < tEnd - 0.5 * dt) {
         if (!TimedStep(*sim, dt, &run, &msSum)) break;
         const Diagnostics d = sim->ComputeDiagnostics();
-        if (run.steps == 1) e0 = d.energy;
-        else run.energyDrift = std::max(run.energyDrift, std::abs(d.energy / e0 - 1.0));
+        if (run.steps == 1)
+            e0 = d.energy;
+        else
+            run.energyDrift = std::max(run.energyDrift, std::abs(d.energy / e0 - 1.0));
         // A diverging state still crosses the axial order, at random: stop counting before that (growth, not
         // Euler's steady loss of energy, marks it).
         if (run.steps > 1 && !(d.energy / e0 <= 1.0 + kDivergedEnergyGrowth && d.energy / e0 > 0.0)) {

@@ -1,21 +1,23 @@
 // SPDX-License-Identifier: MIT
 // End-to-end trajectory measures of issue 14, shared by `vorton-bench trajectory` and tests/soak/.
 //
-// Ring speed: the travel along the ring's axis of the |omega|-weighted vorton centroid (Diagnostics::centroid)
-// between tStart and tEnd, divided by the elapsed time, against Saffman's speed of a Gaussian-core ring
-// U = Gamma / (4 pi R) (ln(8R/delta) - 0.558) (Saffman 1970; 0.997 m/s for R = 1, delta = 0.2, Gamma = 4).
-// Energy drift: max over the window of |E/E0 - 1| with E = Diagnostics::energy, E0 its value at tStart.
+// Ring speed: the travel along the ring's axis of the |omega|-weighted vorton centroid
+// (Diagnostics::centroid) between tStart and tEnd, divided by the elapsed time, against Saffman's speed of a
+// Gaussian-core ring U = Gamma / (4 pi R) (ln(8R/delta) - 0.558) (Saffman 1970; 0.997 m/s for R = 1, delta =
+// 0.2, Gamma = 4). Energy drift: max over the window of |E/E0 - 1| with E = Diagnostics::energy, E0 its value
+// at tStart.
 //
 // Leapfrog pass-throughs: each vorton belongs to one ring, by id (the first ring's vortons come first);
 // when the vorton count changes (remeshing, merging, splitting: ids are not preserved) every new vorton
 // takes the ring of the nearest vorton of the previous step, so the labels stay attached to the fluid.
 // The rings' axial positions are the |alpha|-weighted means of their vortons; a pass-through is a sign
 // change of s_A - s_B (time interpolated linearly between steps; counted once the gap exceeds half the
-// first ring's core radius on the other side, so a flickering order at a slow pass counts once); the period is the time for both rings to
-// pass once, 2 (t_last - t_first) / (passes - 1). Tried and dropped: tracking two core centres in the
-// meridional plane (s, rho) by nearest-centre (2-means) assignment, which needs no ids: the cores are
-// elongated and close at a pass-through, the assignment fed back on the centres, and it found the first
-// pass-through 0.1 s late and missed the second (id labels: 0.41 s and 1.0 s in scenes/leapfrog.json).
+// first ring's core radius on the other side, so a flickering order at a slow pass counts once); the period
+// is the time for both rings to pass once, 2 (t_last - t_first) / (passes - 1). Tried and dropped: tracking
+// two core centres in the meridional plane (s, rho) by nearest-centre (2-means) assignment, which needs no
+// ids: the cores are elongated and close at a pass-through, the assignment fed back on the centres, and it
+// found the first pass-through 0.1 s late and missed the second (id labels: 0.41 s and 1.0 s in
+// scenes/leapfrog.json).
 #pragma once
 
 #include <string>
@@ -40,7 +42,7 @@ struct TrajectoryRun {
     double msStep = 0;          ///< Mean wall ms per Step().
     double energyDrift = 0;     ///< max |E/E0 - 1| over the window.
     // Ring:
-    double speed = 0;           ///< Centroid speed over the window (m/s).
+    double speed = 0;  ///< Centroid speed over the window (m/s).
     // Leapfrog:
     std::vector<double> passTimes;  ///< Simulated times of the pass-throughs (s).
     double period = 0;              ///< 2 (t_last - t_first) / (passes - 1); NaN with fewer than 2 passes.

@@ -54,7 +54,9 @@ const SoakCase kCases[] = {
     {"vortex-tube", 3000, 1000, 2000},
 };
 
-void PrintTo(const SoakCase& c, std::ostream* os) { *os << c.scene; }
+void PrintTo(const SoakCase& c, std::ostream* os) {
+    *os << c.scene;
+}
 
 class Soak : public ::testing::TestWithParam<SoakCase> {};
 
@@ -87,5 +89,6 @@ TEST(SoakTable, CoversEveryBuiltinScene) {
         table.insert(c.scene);
         EXPECT_GE(c.steps, 3000) << c.scene;
     }
-    for (const std::string& s : io::BuiltinScenes()) EXPECT_TRUE(table.count(s)) << s << " has no row in kCases";
+    for (const std::string& s : io::BuiltinScenes())
+        EXPECT_TRUE(table.count(s)) << s << " has no row in kCases";
 }

@@ -8,8 +8,8 @@
 //     docs/results/trajectory_before.csv records (its role=reference row). The issue names no bound for
 //     the period; 5 % is the ring's 3 % speed target widened by the reference's own spread — to be
 //     re-measured with the stability devices.
-// Today (before the stability work) these fail (ring -22 % over 0.5-3 s, leapfrog non-finite at step 432), so the
-// label soak is DISABLED in tests/CMakeLists.txt until the devices are merged.
+// Today (before the stability work) these fail (ring -22 % over 0.5-3 s, leapfrog non-finite at step 432), so
+// the label soak is DISABLED in tests/CMakeLists.txt until the devices are merged.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -38,8 +38,9 @@ void CheckRing(const char* name, double coreRadius) {
     const io::Scene scene = Prepared(name);
     const bench::TrajectoryRun r = bench::MeasureRing(scene, -1, scene.dt, 0.5, 10.0);
     const double u = bench::SaffmanSpeed(4.0, 1.0, coreRadius);
-    std::printf("TRAJECTORY %s status=%s steps=%d speed=%.4f saffman=%.4f error=%+.2f%% energy_drift=%.2f%%\n",
-                name, r.status.c_str(), r.steps, r.speed, u, 100 * (r.speed / u - 1), 100 * r.energyDrift);
+    std::printf(
+        "TRAJECTORY %s status=%s steps=%d speed=%.4f saffman=%.4f error=%+.2f%% energy_drift=%.2f%%\n", name,
+        r.status.c_str(), r.steps, r.speed, u, 100 * (r.speed / u - 1), 100 * r.energyDrift);
     ASSERT_EQ(r.status, "ok");
     EXPECT_NEAR(r.speed, u, 0.03 * u);  // issue 14: within 3 % of Saffman over 0.5-10 s
     if (coreRadius == 0.2) {
@@ -49,17 +50,22 @@ void CheckRing(const char* name, double coreRadius) {
 
 }  // namespace
 
-TEST(TrajectoryRegression, RingSpeedAndEnergyWithinThreePercent) { CheckRing("ring", 0.2); }
+TEST(TrajectoryRegression, RingSpeedAndEnergyWithinThreePercent) {
+    CheckRing("ring", 0.2);
+}
 
-TEST(TrajectoryRegression, ThinRingSpeedWithinThreePercent) { CheckRing("thin-ring", 0.15); }
+TEST(TrajectoryRegression, ThinRingSpeedWithinThreePercent) {
+    CheckRing("thin-ring", 0.15);
+}
 
 TEST(TrajectoryRegression, LeapfrogPassesThreeTimesAtTheReferencePeriod) {
     const io::Scene scene = Prepared("leapfrog");
     const bench::TrajectoryRun r = bench::MeasureLeapfrog(scene, scene.dt, 30.0, 3);
-    std::printf("TRAJECTORY leapfrog status=%s steps=%d passes=%zu period=%.4f reference=%.4f\n", r.status.c_str(),
-                r.steps, r.passTimes.size(), r.period, kLeapfrogReferencePeriod);
+    std::printf("TRAJECTORY leapfrog status=%s steps=%d passes=%zu period=%.4f reference=%.4f\n",
+                r.status.c_str(), r.steps, r.passTimes.size(), r.period, kLeapfrogReferencePeriod);
     EXPECT_EQ(r.status, "ok");
     ASSERT_GE(r.passTimes.size(), 3u);  // issue 14: at least 3 pass-throughs
-    ASSERT_TRUE(std::isfinite(kLeapfrogReferencePeriod)) << "fill in kLeapfrogReferencePeriod (see its comment)";
+    ASSERT_TRUE(std::isfinite(kLeapfrogReferencePeriod))
+        << "fill in kLeapfrogReferencePeriod (see its comment)";
     EXPECT_NEAR(r.period, kLeapfrogReferencePeriod, 0.05 * kLeapfrogReferencePeriod);
 }
