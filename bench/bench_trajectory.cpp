@@ -117,9 +117,8 @@ int RunTrajectory(const BenchArgs& a) {
     const int maxPasses = quick ? 3 : 5;
     const double saffman02 = SaffmanSpeed(4.0, 1.0, 0.2), saffman015 = SaffmanSpeed(4.0, 1.0, 0.15);
     std::printf(
-        "# trajectory: ring window %.2g-%.2g s (Saffman %.4f m/s; thin %.4f m/s), leapfrog up to %.3g s or "
-        "%d "
-        "pass-throughs, %d thread(s)\n",
+        "# trajectory: ring window %.2g-%.2g s (Saffman %.4f m/s; thin %.4f m/s), "
+        "leapfrog up to %.3g s or %d pass-throughs, %d thread(s)\n",
         tStart, tEnd, saffman02, saffman015, leapEnd, maxPasses, threads);
 
     // The converged leapfrog reference first (cached in the CSV of an earlier run with the same length).
@@ -132,7 +131,9 @@ int RunTrajectory(const BenchArgs& a) {
     io::Scene scene;
     Status st;
     if (std::isfinite(refPeriod)) {
-        std::printf("# leapfrog reference period %.5g s (cached in %s)\n", refPeriod, a.csv.c_str());
+        // The engine may have changed since: a stale reference is only avoided by removing the file.
+        std::printf("# leapfrog reference period %.5g s (cached in %s; remove the file to recompute)\n",
+                    refPeriod, a.csv.c_str());
         std::ifstream f(a.csv);
         for (std::string line; std::getline(f, line);)
             if (line.rfind("leapfrog,", 0) == 0 && line.find(refKey) != std::string::npos) refLine = line;
