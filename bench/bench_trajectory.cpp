@@ -154,7 +154,16 @@ int RunTrajectory(const BenchArgs& a) {
     }
 
     const char* header = "scene,method,params,vortons,dt,steps,ms_step,speed_error,energy_drift,period_error";
-    std::vector<std::string> lines = {refLine};
+    // The CSV is written as the rows come (after the cache was read), so an interrupted run keeps its rows.
+    std::ofstream csv;
+    if (!a.csv.empty()) {
+        csv.open(a.csv);
+        if (!csv) {
+            std::fprintf(stderr, "vorton-bench: --csv %s: cannot open for writing\n", a.csv.c_str());
+            return 2;
+        }
+        csv << header << "\n" << refLine << "\n" << std::flush;
+    }
     std::printf("%s\n%s\n", header, refLine.c_str());
     std::fflush(stdout);
     for (const Row& row : Sweep(quick)) {
@@ -182,16 +191,7 @@ int RunTrajectory(const BenchArgs& a) {
                                  Num(r.energyDrift) + "," + periodError;
         std::printf("%s\n", line.c_str());
         std::fflush(stdout);
-        lines.push_back(line);
-    }
-    if (!a.csv.empty()) {
-        std::ofstream f(a.csv);
-        if (!f) {
-            std::fprintf(stderr, "vorton-bench: --csv %s: cannot open for writing\n", a.csv.c_str());
-            return 2;
-        }
-        f << header << "\n";
-        for (const std::string& l : lines) f << l << "\n";
+        if (csv.is_open()) csv << line << "\n" << std::flush;
     }
     return 0;
 }
