@@ -5,8 +5,8 @@
 # soak (issue 14's long runs; needs the bench's measure library, so only with VORTON_BUILD_BENCH): every
 # built-in scene for >= 3000 steps and the end-to-end ring-speed / leapfrog-period regressions. DISABLED
 # until the long-run stability work is merged (today most scenes turn non-finite; see tests/soak/), so the
-# tree stays green; run them anyway with `ctest -L soak -C Release --test-dir build` after removing
-# VORTON_SOAK_DISABLED below, or directly: ./build/tests/soak_test_soak.
+# tree stays green. Enable with `cmake -DVORTON_SOAK_DISABLED=OFF` (then `ctest -L soak`), or run
+# ./build/tests/soak_test_soak and ./build/tests/soak_test_trajectory_regression directly.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -17,7 +17,8 @@ target_compile_options(vorton_testutil PUBLIC -ffp-contract=off)
 target_compile_definitions(vorton_testutil PUBLIC
     VORTON_DEMO_EXE="$<$<TARGET_EXISTS:vorton-demo>:$<TARGET_FILE:vorton-demo>>")
 
-set(VORTON_SOAK_DISABLED TRUE)  # the lead sets FALSE when the stability devices are merged
+# The default turns OFF when the stability devices are merged.
+set(VORTON_SOAK_DISABLED ON CACHE BOOL "Register the soak label's long runs as DISABLED (issue 14)")
 set(labels unit determinism regression validation hardcase)
 if(TARGET vorton_bench_measure)
     list(APPEND labels soak)
