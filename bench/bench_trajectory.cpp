@@ -124,7 +124,7 @@ int RunTrajectory(const BenchArgs& a) {
     // The converged leapfrog reference first (cached in the CSV of an earlier run with the same length).
     Row ref{"leapfrog", "direct-vortons", "integrator=midpoint", -1, 1.0f / 120.0f};
     const std::string refKey =
-        "role=reference;t_end=" + Num(leapEnd) + ";max_passes=" + std::to_string(maxPasses);
+        "role=reference;t_end=" + Num(leapEnd) + ";max_passes=" + std::to_string(maxPasses) + ";period=2(t2-t1)";
     std::string refLine;
     double refPeriod =
         a.csv.empty() ? std::numeric_limits<double>::quiet_NaN() : CachedReference(a.csv, refKey);

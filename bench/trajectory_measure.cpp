@@ -201,7 +201,7 @@ TrajectoryRun MeasureLeapfrog(const io::Scene& scene, float dt, double tEnd, int
         if (maxPasses > 0 && int(run.passTimes.size()) >= maxPasses) break;
     }
     const std::size_t n = run.passTimes.size();
-    if (n >= 2) run.period = 2.0 * (run.passTimes.back() - run.passTimes.front()) / double(n - 1);
+    if (n >= 2) run.period = 2.0 * (run.passTimes[1] - run.passTimes[0]);
     run.msStep = run.steps > 0 ? msSum / run.steps : 0;
     return run;
 }

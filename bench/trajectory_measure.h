@@ -13,7 +13,9 @@
 // The rings' axial positions are the |alpha|-weighted means of their vortons; a pass-through is a sign
 // change of s_A - s_B (time interpolated linearly between steps; counted once the gap exceeds half the
 // first ring's core radius on the other side, so a flickering order at a slow pass counts once); the period
-// is the time for both rings to pass once, 2 (t_last - t_first) / (passes - 1). Tried and dropped: tracking
+// is the time for both rings to pass once, 2 (t_2 - t_1) from the first two passes: in scenes/leapfrog.json
+// they converge in dt (direct-vortons, midpoint: 0.352 and 1.465 s at dt 1/120, 0.351 and 1.463 s at
+// 1/240) while the third does not (2.62 s at 1/120, none by 4 s at 1/240). Tried and dropped: tracking
 // two core centres in the meridional plane (s, rho) by nearest-centre (2-means) assignment, which needs no
 // ids: the cores are elongated and close at a pass-through, the assignment fed back on the centres, and it
 // found the first pass-through 0.1 s late and missed the second (id labels: 0.41 s and 1.0 s in
@@ -45,7 +47,7 @@ struct TrajectoryRun {
     double speed = 0;  ///< Centroid speed over the window (m/s).
     // Leapfrog:
     std::vector<double> passTimes;  ///< Simulated times of the pass-throughs (s).
-    double period = 0;              ///< 2 (t_last - t_first) / (passes - 1); NaN with fewer than 2 passes.
+    double period = 0;              ///< 2 (t_2 - t_1); NaN with fewer than 2 passes.
 };
 
 /// Steps a ring scene (first distribution a ring) at dt up to tEnd; the window starts at tStart. `vortons`

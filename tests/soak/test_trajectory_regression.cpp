@@ -3,18 +3,17 @@
 //   * ring (R = 1, Gaussian delta = 0.2, Gamma = 4, nu = 0): centroid speed over 0.5-10 s within 3 % of
 //     Saffman's 0.997 m/s and energy within 3 % over that window — issue 14's targets;
 //   * thin ring (delta/R = 0.15, 8000 vortons): within 3 % of Saffman — issue 14's target;
-//   * leapfrog: at least 3 pass-throughs (issue 14's target) and the period within 5 % of the converged
-//     reference (direct-vortons, midpoint, dt = 1/120) that `vorton-bench trajectory --quick` measured and
-//     docs/results/trajectory_before.csv records (its role=reference row). The issue names no bound for
-//     the period; 5 % is the ring's 3 % speed target widened by the reference's own spread — to be
-//     re-measured with the stability devices.
+//   * leapfrog: at least 3 pass-throughs (issue 14's target) and the period 2 (t_2 - t_1) within 5 % of
+//     the converged reference (direct-vortons, midpoint, dt = 1/120) that `vorton-bench trajectory --quick`
+//     measured (docs/results/trajectory_before.csv, role=reference row). The issue names no bound for the
+//     period; 5 % is the ring's 3 % speed target widened for the two-ring interaction (the reference
+//     itself moves 0.2 % from dt 1/120 to 1/240) — to be re-measured with the stability devices.
 // Today (before the stability work) these fail (ring -22 % over 0.5-3 s, leapfrog non-finite at step 432), so
 // the label soak is DISABLED in tests/CMakeLists.txt until the devices are merged.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
-#include <limits>
 
 #include "trajectory_measure.h"
 
@@ -22,10 +21,10 @@ using namespace vorton;
 
 namespace {
 
-// Leapfrog reference period in s (see the file comment). Not measurable before the stability work: the
-// reference run itself diverges after two pass-throughs (docs/results/trajectory_before.csv, role=reference
-// row). Fill in from `vorton-bench trajectory --quick` once it passes three times.
-constexpr double kLeapfrogReferencePeriod = std::numeric_limits<double>::quiet_NaN();
+// Leapfrog reference period in s: 2 (t_2 - t_1) of the reference run (direct-vortons, midpoint, dt 1/120:
+// passes at 0.35157 and 1.4647 s; docs/results/trajectory_before.csv, role=reference row). Converged in dt:
+// at 1/240 the passes are at 0.351 and 1.463 s (0.2 %). Re-measure with the stability devices.
+constexpr double kLeapfrogReferencePeriod = 2.0 * (1.4647 - 0.35157);
 
 io::Scene Prepared(const char* name) {
     io::Scene scene;
@@ -65,7 +64,5 @@ TEST(TrajectoryRegression, LeapfrogPassesThreeTimesAtTheReferencePeriod) {
                 r.status.c_str(), r.steps, r.passTimes.size(), r.period, kLeapfrogReferencePeriod);
     EXPECT_EQ(r.status, "ok");
     ASSERT_GE(r.passTimes.size(), 3u);  // issue 14: at least 3 pass-throughs
-    ASSERT_TRUE(std::isfinite(kLeapfrogReferencePeriod))
-        << "fill in kLeapfrogReferencePeriod (see its comment)";
     EXPECT_NEAR(r.period, kLeapfrogReferencePeriod, 0.05 * kLeapfrogReferencePeriod);
 }
