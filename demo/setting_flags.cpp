@@ -16,6 +16,16 @@ std::string NeedsHeat(const io::Scene& sc) {
     return sc.settings.heat ? "" : "heat is off in this scene; turn it on with --heat or in the scene file";
 }
 
+std::string NeedsRemesh(const io::Scene& sc) {
+    return sc.settings.remeshInterval > 0 ? "" : "remeshing is off in this scene; turn it on with --remesh K";
+}
+
+std::string NeedsGridVelocity(const io::Scene& sc) {
+    return sc.settings.velocityMethod != VelocityMethod::DirectVortons
+               ? ""
+               : "velocity is direct-vortons, which has no node velocity to relax towards";
+}
+
 std::string NeedsTree(const io::Scene& sc) {
     const VelocityMethod m = sc.settings.velocityMethod;
     if (m == VelocityMethod::TreeGrid || m == VelocityMethod::TreeVortons) return "";
@@ -94,8 +104,18 @@ const std::vector<SettingFlag>& SettingFlags() {
          [](Str f, Str v, S* s) { return ParseEnum(f, v, &s->settings.poissonBoundary); }, NeedsPoisson, true},
         {"regrid", "none|pic", "particle-in-cell regrid of the sources (direct-grid, tree-grid)",
          [](Str f, Str v, S* s) { return ParseEnum(f, v, &s->settings.regrid); }, NeedsGridSources, true},
-        {"integrator", "euler|midpoint", "advection: first or second order",
+        {"integrator", "euler|midpoint|vorton-midpoint", "advection: first or second order (vorton-midpoint: vortons only)",
          [](Str f, Str v, S* s) { return ParseEnum(f, v, &s->settings.integrator); }, nullptr, true},
+        {"remesh", "K", "remesh the vortons onto the M4' lattice every K steps, 0 = off",
+         [](Str f, Str v, S* s) { return Int(f, v, 0, 1000000, &s->settings.remeshInterval); }, nullptr, true},
+        {"remesh-spacing", "H", "remesh lattice spacing in m, 0 = from the vorton volume",
+         [](Str f, Str v, S* s) { return Float(f, v, 0.0f, 1e6f, false, &s->settings.remeshSpacing); }, NeedsRemesh, true},
+        {"remesh-threshold", "E", "remesh drops nodes below E of the typical node value, in [0, 0.1]",
+         [](Str f, Str v, S* s) { return Float(f, v, 0.0f, 0.1f, false, &s->settings.remeshThreshold); }, NeedsRemesh, true},
+        {"remesh-filter", "S", "remesh lattice filter in [0, 1]: lattice-scale noise x (1 - S)",
+         [](Str f, Str v, S* s) { return Float(f, v, 0.0f, 1.0f, false, &s->settings.remeshFilter); }, NeedsRemesh, true},
+        {"relaxation", "F", "relax vorticity directions towards curl u, F in [0, 1] per step, 0 = off",
+         [](Str f, Str v, S* s) { return Float(f, v, 0.0f, 1.0f, false, &s->settings.relaxation); }, NeedsGridVelocity, true},
         {"viscosity", "NU", "kinematic viscosity in m^2/s, 0 = inviscid",
          [](Str f, Str v, S* s) { return Float(f, v, 0.0f, 1e6f, false, &s->settings.viscosity); }, nullptr, true},
         {"heat", nullptr, "turn the temperature channel on (heat diffusion, --diffusivity)",

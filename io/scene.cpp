@@ -155,6 +155,11 @@ void ParseSimulation(const json& j, Scene* scene) {
     s.viscosity = float(o.Number("viscosity", s.viscosity, 0, kBig));
     s.stretching = o.Bool("stretching", s.stretching);
     s.stretchLimit = float(o.Number("stretch_limit", s.stretchLimit, 0, kBig));
+    s.remeshInterval = int(o.Int("remesh_interval", s.remeshInterval, 0, 1000000));
+    s.remeshSpacing = float(o.Number("remesh_spacing", s.remeshSpacing, 0, kBig));
+    s.remeshThreshold = float(o.Number("remesh_threshold", s.remeshThreshold, 0, 0.1));
+    s.remeshFilter = float(o.Number("remesh_filter", s.remeshFilter, 0, 1));
+    s.relaxation = float(o.Number("relaxation", s.relaxation, 0, 1));
     s.ambientVelocity = o.Vector("ambient_velocity", s.ambientVelocity);
     s.gravity = o.Vector("gravity", s.gravity);
     s.ambientDensity = float(o.Number("ambient_density", s.ambientDensity, 1e-12, kBig));

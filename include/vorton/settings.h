@@ -24,6 +24,11 @@ enum class VelocityMethod {
 enum class Integrator {
     Euler,     ///< "euler": x += u dt (the reference). One velocity evaluation per step.
     Midpoint,  ///< "midpoint": second order (explicit midpoint); two velocity evaluations per step.
+    /// "vorton-midpoint": explicit midpoint for the vortons (the second evaluation at the vortons only, on a
+    /// grid fitted to them), Euler for the tracers with the step's first field. The vortons' motion is
+    /// second order for about the cost of Euler when tracers dominate; the tracers, which feed nothing
+    /// back but the body impulses, stay first order.
+    VortonMidpoint,
 };
 
 /// Treecode leaf layer content (`--leaf`).
@@ -96,6 +101,27 @@ struct Settings {
     float buoyancyGain = 1.0f; ///< Explicit gain on the baroclinic term (the reference hard-coded 10). Typical 1.
     bool combustion = false;   ///< Fuel/flame/smoke channels and heat release (implies heat).
     CombustionSettings combustionConstants;
+
+    // --- Long-run regularity (docs/robustness.md) ---------------------------------------------------
+    /// Remesh the vortons every remeshInterval steps: strengths redistributed onto a lattice with the M4'
+    /// kernel (src/particles/remesh.h), restoring the overlap and regularity that Lagrangian distortion
+    /// destroys. 0 disables. Typical 5.
+    int remeshInterval = 0;
+    /// Lattice spacing of the remesh in m; 0 = automatic: the spacing whose cell holds one vorton's volume,
+    /// cbrt(mean 4/3 pi r^3). Typical 0.
+    float remeshSpacing = 0.0f;
+    /// Population control of the remesh: a lattice node is dropped when, in every channel (vorticity, heat,
+    /// fuel, flame), its magnitude is below this fraction of the channel's magnitude-weighted mean
+    /// magnitude (Sum m^2 / Sum m: the typical value of the nodes that carry the channel, insensitive to
+    /// a spike and to a faint halo). In [0, 0.1]. Typical 1e-3.
+    float remeshThreshold = 1e-3f;
+    /// Lattice filter of the remesh, s in [0, 1]: the lattice-scale (Nyquist) mode of the remeshed
+    /// vorticity is multiplied by 1 - s per axis, a mode of wavenumber k by 1 - s sin^4(k h / 2)
+    /// (src/particles/remesh.h). 0 disables. Typical 0.5.
+    float remeshFilter = 0.0f;
+    /// Pedrizzetti relaxation of the vorticity towards the curl of the velocity field, per step:
+    /// omega <- (1 - f) omega + f curl u (src/physics/relaxation.h). In [0, 1]; 0 disables. Typical 0.3.
+    float relaxation = 0.0f;
 
     // --- Stability: adaptive sub-stepping (docs/robustness.md) ---------------------------------------
     /// Splits a step into n equal sub-steps when the step would exceed a limit below: n is the smallest

@@ -53,7 +53,7 @@ struct Diagnostics {
 /// steps the tracers' sampling ("velocity") and advection ("advect_tracers") run alongside stretching to
 /// heat, so those phases overlap in time and their sum can exceed the step.
 struct PhaseTimes {
-    static constexpr int kCount = 12;
+    static constexpr int kCount = 13;
     double ms[kCount] = {};
     static const char* Name(int i);  ///< "grid", "tree", "velocity", "stretching", ...
 };

@@ -129,7 +129,7 @@ vorton_status ToCpp(const vorton_settings& c, vorton::Settings* s) {
         EnumField("settings.leaf", c.leaf, 2, &s->leaf, &e) &&
         EnumField("settings.poisson_boundary", c.poisson_boundary, 3, &s->poissonBoundary, &e) &&
         EnumField("settings.regrid", c.regrid, 2, &s->regrid, &e) &&
-        EnumField("settings.integrator", c.integrator, 2, &s->integrator, &e) &&
+        EnumField("settings.integrator", c.integrator, 3, &s->integrator, &e) &&
         BoolField("settings.stretching", c.stretching, &s->stretching, &e) &&
         BoolField("settings.heat", c.heat, &s->heat, &e) && BoolField("settings.buoyancy", c.buoyancy, &s->buoyancy, &e) &&
         BoolField("settings.combustion", c.combustion, &s->combustion, &e) &&

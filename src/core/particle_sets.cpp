@@ -11,7 +11,7 @@ void VortonSet::Configure(const Settings& s) {
     SetPresent(kFuel, s.combustion);
     SetPresent(kFlame, s.combustion);
     for (int c : {kHistory0, kHistory1, kHistory2}) SetPresent(c, s.trackJerk);
-    SetPresent(kMidpoint, s.integrator == Integrator::Midpoint);
+    SetPresent(kMidpoint, s.integrator != Integrator::Euler);
 }
 
 void VortonSet::EnableAges() {

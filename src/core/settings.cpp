@@ -50,7 +50,7 @@ bool ParseName(const std::string& s, E* out, const char* const (&names)[N]) {
 }
 
 const char* const kMethods[] = {"direct-vortons", "direct-grid", "tree-grid", "tree-vortons", "poisson"};
-const char* const kIntegrators[] = {"euler", "midpoint"};
+const char* const kIntegrators[] = {"euler", "midpoint", "vorton-midpoint"};
 const char* const kLeaves[] = {"super", "original"};
 const char* const kBoundaries[] = {"tight", "expanded", "free-space"};
 const char* const kRegrids[] = {"none", "pic"};
@@ -60,7 +60,7 @@ const char* const kRegrids[] = {"none", "pic"};
 Status Validate(const Settings& s) {
     Checker c;
     c.Require(int(s.velocityMethod) >= 0 && int(s.velocityMethod) < 5, "velocityMethod", int(s.velocityMethod), "unknown method");
-    c.Require(int(s.integrator) >= 0 && int(s.integrator) < 2, "integrator", int(s.integrator), "unknown integrator");
+    c.Require(int(s.integrator) >= 0 && int(s.integrator) < 3, "integrator", int(s.integrator), "unknown integrator");
     c.Require(int(s.leaf) >= 0 && int(s.leaf) < 2, "leaf", int(s.leaf), "unknown leaf mode");
     c.Require(int(s.poissonBoundary) >= 0 && int(s.poissonBoundary) < 3, "poissonBoundary", int(s.poissonBoundary), "unknown boundary");
     c.Require(int(s.regrid) >= 0 && int(s.regrid) < 2, "regrid", int(s.regrid), "unknown regrid");
@@ -71,6 +71,15 @@ Status Validate(const Settings& s) {
     c.Require(s.poissonMaxCycles >= 1 && s.poissonMaxCycles <= 1000, "poissonMaxCycles", s.poissonMaxCycles, "must be in [1, 1000]");
     c.NonNegative("viscosity", s.viscosity);
     c.NonNegative("stretchLimit", s.stretchLimit);
+    c.Require(s.remeshInterval >= 0 && s.remeshInterval <= 1000000, "remeshInterval", s.remeshInterval,
+              "must be in [0, 1e6] steps (0 = off)");
+    c.NonNegative("remeshSpacing", s.remeshSpacing);
+    c.Require(std::isfinite(s.remeshThreshold) && s.remeshThreshold >= 0 && s.remeshThreshold <= 0.1f,
+              "remeshThreshold", s.remeshThreshold, "must be in [0, 0.1]");
+    c.Require(std::isfinite(s.remeshFilter) && s.remeshFilter >= 0 && s.remeshFilter <= 1, "remeshFilter",
+              s.remeshFilter, "must be in [0, 1] (0 = off)");
+    c.Require(std::isfinite(s.relaxation) && s.relaxation >= 0 && s.relaxation <= 1, "relaxation", s.relaxation,
+              "must be in [0, 1] (0 = off)");
     c.Vec("ambientVelocity", s.ambientVelocity);
     c.Vec("gravity", s.gravity);
     c.Positive("ambientDensity", s.ambientDensity);

@@ -23,6 +23,7 @@ enum Phase : int {
     kPhaseAdvectTracers,
     kPhaseBodies,
     kPhaseEmit,
+    kPhaseRemesh,
 };
 
 }  // namespace vorton

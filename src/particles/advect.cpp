@@ -93,8 +93,20 @@ void Advect(const Settings& settings, VelocityContext& vc, StageLog& log, Vorton
         Axpy(tracers.pos, tracers.vel, 0.5f * dt, &tracers.midPos);
         EvaluateVelocity(settings, vortons, {vortons.midPos, &vortons.vel, &tracers.midPos, &tracers.vel}, vc, log);
     }
-    AdvectVortons(vortons, dt, log);
+    MoveVortons(settings, vc, log, vortons, tracers, dt);
     log.verifiedFinite = AdvectTracers(tracers, dt, &log.times.ms[kPhaseAdvectTracers]) ? unsigned(kCheckTracerPos) : 0u;
+}
+
+void MoveVortons(const Settings& settings, VelocityContext& vc, StageLog& log, VortonSet& vortons,
+                 TracerSet& tracers, float dt) {
+    if (settings.integrator == Integrator::VortonMidpoint) {
+        // The vortons only: the grid still covers the tracers (the same fit, hence the same mollified core,
+        // as the step's first evaluation), which keep that evaluation's velocity (Euler).
+        Axpy(vortons.pos, vortons.vel, 0.5f * dt, &vortons.midPos);
+        EvaluateVelocity(settings, vortons, {vortons.midPos, &vortons.vel, &tracers.pos, &tracers.vel, &tracers.box},
+                         vc, log, /*deferTracers=*/true);
+    }
+    AdvectVortons(vortons, dt, log);
 }
 
 void AdvectVortons(VortonSet& vortons, float dt, StageLog& log) {

@@ -15,6 +15,11 @@ namespace vorton::detail {
 void Advect(const Settings& settings, VelocityContext& vc, StageLog& log, VortonSet& vortons, TracerSet& tracers,
             float dt);
 
+/// The vortons' move: with Integrator::VortonMidpoint the predictor to the half step and a second velocity
+/// evaluation at the vortons (the tracers keep the first one: Euler), then AdvectVortons.
+void MoveVortons(const Settings& settings, VelocityContext& vc, StageLog& log, VortonSet& vortons,
+                 TracerSet& tracers, float dt);
+
 /// The two halves of Euler advection: vortons, and tracers with their bounding box (tracers.box, for the
 /// next grid fit); AdvectTracers returns true when every position written is finite and adds its time to
 /// *ms. The step runs the tracers' half alongside the vorton stages.

@@ -33,7 +33,8 @@ constexpr std::size_t kMaxParticles = std::size_t(1) << 30;
 const char* PhaseTimes::Name(int i) {
     static const char* const names[kCount] = {"grid",       "tree", "velocity",       "stretching",
                                               "baroclinic", "combustion", "pse",            "heat",
-                                              "advect_vortons", "advect_tracers", "bodies", "emit"};
+                                              "advect_vortons", "advect_tracers", "bodies", "emit",
+                                              "remesh"};
     return i >= 0 && i < kCount ? names[i] : "unknown";
 }
 

@@ -14,6 +14,7 @@
 #include "core/particle_sets.h"
 #include "core/timer.h"
 #include "particles/emitters.h"
+#include "particles/remesh.h"
 #include "particles/tracer_scalars.h"
 #include "physics/physics_scratch.h"
 #include "velocity/velocity_stage.h"
@@ -52,6 +53,7 @@ struct Simulation::Impl {
 
     detail::VelocityContext velocity;
     detail::StageLog log;  ///< Phase times and self-verified check groups of the stages (core/timer.h).
+    detail::RemeshScratch remesh;    ///< Scratch and replacement population of the remesh (particles/remesh.h).
     detail::PhysicsScratch physics;  ///< Scratch of stretching, baroclinic, combustion, PSE (src/physics).
 };
 

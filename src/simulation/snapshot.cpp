@@ -80,6 +80,11 @@ std::vector<Field> SettingsFields(const Settings& s) {
     F("viscosity", s.viscosity);
     I("stretching", s.stretching);
     F("stretchLimit", s.stretchLimit);
+    I("remeshInterval", s.remeshInterval);
+    F("remeshSpacing", s.remeshSpacing);
+    F("remeshThreshold", s.remeshThreshold);
+    F("remeshFilter", s.remeshFilter);
+    F("relaxation", s.relaxation);
     V("ambientVelocity", s.ambientVelocity);
     V("gravity", s.gravity);
     F("ambientDensity", s.ambientDensity);

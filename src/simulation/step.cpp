@@ -17,10 +17,12 @@
 #include "core/timer.h"
 #include "particles/advect.h"
 #include "particles/emitters.h"
+#include "particles/remesh.h"
 #include "particles/tracer_scalars.h"
 #include "physics/baroclinic.h"
 #include "physics/combustion.h"
 #include "physics/pse.h"
+#include "physics/relaxation.h"
 #include "physics/stretching.h"
 #include "simulation/diagnostics.h"
 #include "simulation/simulation_impl.h"
@@ -78,7 +80,7 @@ public:
         : s(sim), set(sim.settings), dt(step), h(step), result(status) {
         // With Euler steps the tracers' whole share of a (sub-)step, sampling the node velocity and moving,
         // needs nothing the vorton stages compute: it runs alongside them (PhysicsAndAdvection).
-        overlap = set.integrator == Integrator::Euler && s.tracers.Count() > 0;
+        overlap = set.integrator != Integrator::Midpoint && s.tracers.Count() > 0;
     }
 
     /// Checks the groups the last stage wrote (less those it verified itself in its own pass): NonFinite
@@ -129,7 +131,7 @@ public:
         s.log.verifiedFinite = velOk ? unsigned(kCheckTracerVel) : 0u;
         if (!Check("velocity", kCheckTracerVel)) return false;
         if (!(result.status = physics).ok()) return false;
-        detail::AdvectVortons(s.vortons, h, s.log);  // the tracers moved above
+        detail::MoveVortons(set, s.velocity, s.log, s.vortons, s.tracers, h);  // the tracers moved above
         s.log.verifiedFinite = posOk ? unsigned(kCheckTracerPos) : 0u;
         return Check("advection", kCheckMotion | kCheckTracerPos);
     }
@@ -144,14 +146,31 @@ public:
         return true;
     }
 
-    /// 8. Emit and kill particles (particles/emitters.h), then sample the tracer scalars for rendering.
-    bool EmitAndSample() {
+    /// 8. Emit and kill particles (particles/emitters.h).
+    bool Emit() {
+        if (!s.vortons.HasAges() && !s.tracers.HasAges()) return true;  // no emitter was ever added
         detail::PhaseTimer timer;
         detail::EmitAndKill(set, s.step, s.time, s.emitters, s.vortons, s.tracers, dt, &result.capacityReached);
+        s.log.times.ms[kPhaseEmit] += timer.Lap();
+        return Check("emit", kCheckAll & ~kCheckScalars);
+    }
+
+    /// 9. Long-run regularity: every remeshInterval steps the vortons are remeshed onto the lattice
+    /// (particles/remesh.h).
+    bool Remesh() {
+        if (set.remeshInterval <= 0) return true;
+        detail::PhaseTimer timer;
+        const detail::RemeshReport r = detail::RemeshIfDue(set, s.step, s.vortons, s.remesh);
+        s.log.times.ms[kPhaseRemesh] += timer.Lap();
+        return !r.ran || Check("remesh", kCheckMotion | kCheckStrength | kCheckAges);
+    }
+
+    /// The tracer scalars for rendering, sampled from the final vortons of the step.
+    bool SampleScalars() {
+        detail::PhaseTimer timer;
         detail::SampleTracerScalars(set, s.vortons, s.tracers, s.tracerScalarGrid, s.log);
         s.log.times.ms[kPhaseEmit] += timer.Lap();
-        // Without emitters nothing was added or aged: only the sampled tracer scalars are new.
-        return Check("emit", s.vortons.HasAges() ? kCheckAll : kCheckScalars);
+        return Check("emit", kCheckScalars);
     }
 
     Simulation::Impl& s;
@@ -190,6 +209,8 @@ private:
         const bool pse = set.viscosity > 0.0f;
         Physics(st, set.stretching, kPhaseStretching, "stretching",
                 [&] { detail::Stretch(set, s.velocity, s.vortons, s.physics, h); }) &&
+            Physics(st, set.relaxation > 0.0f, kPhaseStretching, "relaxation",
+                    [&] { detail::RelaxVorticity(set, s.velocity, s.vortons); }) &&
             Physics(st, set.buoyancy && set.buoyancyGain != 0.0f, kPhaseBaroclinic, "baroclinic",
                     [&] { detail::Baroclinic(set, s.velocity.grid, s.vortons, s.physics, h); }) &&
             Physics(st, set.combustion, kPhaseCombustion, "combustion",
@@ -214,7 +235,9 @@ void RunStep(Simulation::Impl& s, float dt, StepStatus& result) {
     }
     impulses.Store(s.bodies);
     detail::UpdateJerk(s, dt);  // jerk metric from the new positions (SPEC §8)
-    run.EmitAndSample();        // 8. emit and kill, tracer scalars
+    if (!run.Emit()) return;    // 8. emit and kill
+    if (!run.Remesh()) return;  // 9. remesh (long-run regularity)
+    run.SampleScalars();        // tracer scalars for rendering
 }
 
 }  // namespace

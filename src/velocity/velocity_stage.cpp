@@ -120,7 +120,7 @@ void EvaluateVelocity(const Settings& s, const VortonSet& vortons, const Velocit
     const bool boxKnown = haveTracers && t.tracerBox && t.tracerBox->valid;
     vc.grid = FitGrid(vpos, haveTracers ? tpos : nullptr, std::max<std::size_t>(vpos.size(), 1), margin,
                       boxKnown ? t.tracerBox->box : nullptr);
-    if (t.tracerBox) t.tracerBox->valid = false;  // used once: the next fit follows the next advection
+    if (boxKnown) t.tracerBox->valid = false;  // used once: the next fit follows the next advection
     vc.velocityGrid = vc.grid;
     vc.grid.NodePositions(&vc.nodePositions);
 

@@ -1,0 +1,346 @@
+// SPDX-License-Identifier: MIT
+// Remeshing onto a lattice with M4' (formulas and sources in remesh.h).
+//
+// Deterministic and race-free by a gather: vortons are sorted by the first lattice node of their support
+// (key, then id), and every node sums the vortons of the 4 x 4 x 4 cells that reach it, cells and vortons
+// in ascending order, in parallel over nodes. Nothing depends on the thread count.
+#include "particles/remesh.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include <oneapi/tbb/parallel_sort.h>
+
+#include "core/parallel.h"
+
+namespace vorton::detail {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+// Per axis at most 2^20 lattice nodes: keys fit 60 bits. A state whose vortons span more (a stray vorton
+// a million spacings away) is left as it is for this remesh (RemeshReport::skipped).
+constexpr std::int64_t kMaxSpan = std::int64_t(1) << 20;
+
+using NodeSum = RemeshScratch::NodeSum;
+
+}  // namespace
+
+float M4Prime(float t) {
+    const float a = std::fabs(t);
+    if (a < 1.0f) return 1.0f - 2.5f * a * a + 1.5f * a * a * a;
+    if (a < 2.0f) return 0.5f * (2.0f - a) * (2.0f - a) * (1.0f - a);
+    return 0.0f;
+}
+
+RemeshReport RemeshIfDue(const Settings& set, std::uint64_t step, VortonSet& vortons, RemeshScratch& rs) {
+    const int k = set.remeshInterval;
+    if (k <= 0 || (step + 1) % std::uint64_t(k) != 0) return {};
+    return Remesh(set, vortons, rs);
+}
+
+RemeshReport Remesh(const Settings& set, VortonSet& s, RemeshScratch& rs) {
+    RemeshReport rep;
+    const std::size_t n = s.Count();
+    rep.before = n;
+    if (n == 0) return rep;
+    const bool heat = s.Has(VortonSet::kTemperature), fuel = s.Has(VortonSet::kFuel), ages = s.HasAges();
+
+    // Lattice spacing: given, or the cell of one mean vorton volume.
+    double h = set.remeshSpacing;
+    if (!(h > 0)) {
+        const double sumR3 = ReduceHalving<double>(
+            0, n, 4096,
+            [&](std::size_t b, std::size_t e) {
+                double acc = 0;
+                for (std::size_t i = b; i < e; ++i) acc += double(s.radius[i]) * s.radius[i] * s.radius[i];
+                return acc;
+            },
+            [](double a, double c) { return a + c; });
+        h = std::cbrt(4.0 / 3.0 * kPi * sumR3 / double(n));
+    }
+    const float hf = float(h);
+    rep.spacing = hf;
+    const float invH = 1.0f / hf;
+
+    // First node of each vorton's support per axis: floor(x / h) - 1 (M4' reaches 2 spacings each way).
+    rs.base.resize(3 * n);
+    struct Box {
+        std::int64_t lo[3] = {INT64_MAX, INT64_MAX, INT64_MAX}, hi[3] = {INT64_MIN, INT64_MIN, INT64_MIN};
+    };
+    const Box box = ReduceHalving<Box>(
+        0, n, 4096,
+        [&](std::size_t b, std::size_t e) {
+            Box bx;
+            for (std::size_t i = b; i < e; ++i) {
+                const float p[3] = {s.pos.x[i], s.pos.y[i], s.pos.z[i]};
+                for (int a = 0; a < 3; ++a) {
+                    const double t = std::floor(double(p[a] * invH));
+                    // Out of any addressable range: clamp, the span test below refuses the remesh.
+                    const std::int64_t c = t < -4e15 ? std::int64_t(-4e15) : t > 4e15 ? std::int64_t(4e15) : std::int64_t(t);
+                    rs.base[3 * i + a] = c - 1;
+                    bx.lo[a] = std::min(bx.lo[a], c - 1);
+                    bx.hi[a] = std::max(bx.hi[a], c - 1);
+                }
+            }
+            return bx;
+        },
+        [](Box l, const Box& r) {
+            for (int a = 0; a < 3; ++a) {
+                l.lo[a] = std::min(l.lo[a], r.lo[a]);
+                l.hi[a] = std::max(l.hi[a], r.hi[a]);
+            }
+            return l;
+        });
+    std::uint64_t span[3];
+    for (int a = 0; a < 3; ++a) {
+        const std::int64_t sp = box.hi[a] - box.lo[a] + 4;
+        if (sp > kMaxSpan) {
+            rep.skipped = n;
+            return rep;
+        }
+        span[a] = std::uint64_t(sp);
+    }
+    auto keyOf = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
+        return (std::uint64_t(k - box.lo[2]) * span[1] + std::uint64_t(j - box.lo[1])) * span[0] +
+               std::uint64_t(i - box.lo[0]);
+    };
+
+    // Vortons sorted by support cell (key, then id: a total order, so any sort gives the same result).
+    rs.sorted.resize(n);
+    ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i)
+            rs.sorted[i] = {keyOf(rs.base[3 * i], rs.base[3 * i + 1], rs.base[3 * i + 2]), std::uint32_t(i)};
+    });
+    tbb::parallel_sort(rs.sorted.begin(), rs.sorted.end());
+    rs.cellKey.clear();
+    rs.cellStart.clear();
+    for (std::size_t i = 0; i < n; ++i)
+        if (i == 0 || rs.sorted[i].key != rs.sorted[i - 1].key) {
+            rs.cellKey.push_back(rs.sorted[i].key);
+            rs.cellStart.push_back(std::uint32_t(i));
+        }
+    rs.cellStart.push_back(std::uint32_t(n));
+    const std::size_t cells = rs.cellKey.size();
+
+    // The lattice nodes any vorton reaches: each support cell's 4 x 4 x 4 nodes, sorted and unique.
+    rs.nodeKey.resize(64 * cells);
+    ParallelChunks(cells, 1024, [&](std::size_t b, std::size_t e) {
+        for (std::size_t c = b; c < e; ++c) {
+            const std::uint32_t p = rs.sorted[rs.cellStart[c]].id;
+            const std::int64_t i0 = rs.base[3 * p], j0 = rs.base[3 * p + 1], k0 = rs.base[3 * p + 2];
+            std::size_t o = 64 * c;
+            for (int dk = 0; dk < 4; ++dk)
+                for (int dj = 0; dj < 4; ++dj)
+                    for (int di = 0; di < 4; ++di) rs.nodeKey[o++] = keyOf(i0 + di, j0 + dj, k0 + dk);
+        }
+    });
+    tbb::parallel_sort(rs.nodeKey.begin(), rs.nodeKey.end());
+    rs.nodeKey.erase(std::unique(rs.nodeKey.begin(), rs.nodeKey.end()), rs.nodeKey.end());
+    const std::size_t m = rs.nodeKey.size();
+    rep.nodes = m;
+
+    // The 4 M4' weights per axis of every vorton (node base + 0..3), and its volume.
+    rs.weights.resize(13 * n);
+    ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
+        for (std::size_t p = b; p < e; ++p) {
+            const float x[3] = {s.pos.x[p], s.pos.y[p], s.pos.z[p]};
+            for (int a = 0; a < 3; ++a)
+                for (int d = 0; d < 4; ++d)
+                    rs.weights[13 * p + 4 * a + d] = M4Prime((float(rs.base[3 * p + a] + d) * hf - x[a]) * invH);
+            const float r = s.radius[p];
+            rs.weights[13 * p + 12] = float(4.0 / 3.0 * kPi) * r * r * r;
+        }
+    });
+
+    // Gather: node (i, j, k) takes the vortons whose support starts at i-3..i, j-3..j, k-3..k.
+    rs.sums.assign(m, {});
+    const float T0 = set.ambientTemperature;
+    ParallelChunks(m, 256, [&](std::size_t b, std::size_t e) {
+        for (std::size_t q = b; q < e; ++q) {
+            const std::uint64_t key = rs.nodeKey[q];
+            const std::int64_t i = std::int64_t(key % span[0]) + box.lo[0];
+            const std::int64_t j = std::int64_t((key / span[0]) % span[1]) + box.lo[1];
+            const std::int64_t k = std::int64_t(key / (span[0] * span[1])) + box.lo[2];
+            NodeSum sum;
+            for (std::int64_t ck = k - 3; ck <= k; ++ck) {
+                if (ck < box.lo[2] || ck > box.hi[2]) continue;
+                for (std::int64_t cj = j - 3; cj <= j; ++cj) {
+                    if (cj < box.lo[1] || cj > box.hi[1]) continue;
+                    const std::int64_t ci0 = std::max(i - 3, box.lo[0]), ci1 = std::min(i, box.hi[0]);
+                    if (ci0 > ci1) continue;
+                    const auto first = std::lower_bound(rs.cellKey.begin(), rs.cellKey.end(), keyOf(ci0, cj, ck));
+                    const std::uint64_t last = keyOf(ci1, cj, ck);
+                    for (auto c = first; c != rs.cellKey.end() && *c <= last; ++c) {
+                        const std::size_t ci = std::size_t(c - rs.cellKey.begin());
+                        for (std::uint32_t sl = rs.cellStart[ci]; sl < rs.cellStart[ci + 1]; ++sl) {
+                            const std::uint32_t p = rs.sorted[sl].id;
+                            const float* wp = &rs.weights[13 * p];
+                            const float w = wp[i - rs.base[3 * p]] * wp[4 + (j - rs.base[3 * p + 1])] *
+                                            wp[8 + (k - rs.base[3 * p + 2])];
+                            if (w == 0.0f) continue;
+                            const double vw = double(w) * wp[12];  // V_p W
+                            sum.a[0] += vw * s.vort.x[p];
+                            sum.a[1] += vw * s.vort.y[p];
+                            sum.a[2] += vw * s.vort.z[p];
+                            if (heat) sum.heat += vw * double(s.temperature[p] - T0);
+                            if (fuel) {
+                                sum.fuel += vw * s.fuel[p];
+                                sum.flame += vw * s.flame[p];
+                            }
+                            const double aw = std::fabs(double(w));
+                            sum.w += aw;
+                            sum.vel[0] += aw * s.vel.x[p];
+                            sum.vel[1] += aw * s.vel.y[p];
+                            sum.vel[2] += aw * s.vel.z[p];
+                            if (ages) {
+                                sum.age += aw * s.age[p];
+                                if (s.lifetime[p] > 0.0f) {
+                                    sum.wLife += aw;
+                                    sum.life += aw * s.lifetime[p];
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+            rs.sums[q] = sum;
+        }
+    });
+
+    // Lattice filter (Settings::remeshFilter = s): per axis omega_n -= (s / 16) delta^4 omega_n, the
+    // fourth difference (1, -4, 6, -4, 1) along the axis, absent nodes reading 0. It multiplies a mode of
+    // wavenumber k by 1 - s sin^4(k h / 2): the lattice-scale noise (k h = pi) by 1 - s, a core of two
+    // spacings (k h ~ 0.5) by 1 - 0.0024 s, so it removes the particle-scale noise that stretching
+    // amplifies (docs/robustness.md) and barely touches the resolved flow. A gather into a copy: no races.
+    if (set.remeshFilter > 0.0f) {
+        const double c = double(set.remeshFilter) / 16.0;
+        const std::uint64_t stride[3] = {1, span[0], span[0] * span[1]};
+        for (int ax = 0; ax < 3; ++ax) {
+            rs.filtered.resize(m);
+            ParallelChunks(m, 1024, [&](std::size_t b, std::size_t e) {
+                for (std::size_t q = b; q < e; ++q) {
+                    const std::uint64_t key = rs.nodeKey[q];
+                    const std::uint64_t coord = (key / stride[ax]) % span[ax];
+                    double nb[3][5];
+                    for (int d = -2; d <= 2; ++d) {
+                        const std::int64_t cd = std::int64_t(coord) + d;
+                        const NodeSum* hit = nullptr;
+                        if (d == 0) {
+                            hit = &rs.sums[q];
+                        } else if (cd >= 0 && cd < std::int64_t(span[ax])) {
+                            const std::uint64_t nk = std::uint64_t(std::int64_t(key) + d * std::int64_t(stride[ax]));
+                            const auto it = std::lower_bound(rs.nodeKey.begin(), rs.nodeKey.end(), nk);
+                            if (it != rs.nodeKey.end() && *it == nk) hit = &rs.sums[std::size_t(it - rs.nodeKey.begin())];
+                        }
+                        for (int comp = 0; comp < 3; ++comp) nb[comp][d + 2] = hit ? hit->a[comp] : 0.0;
+                    }
+                    std::array<double, 3> out;
+                    for (int comp = 0; comp < 3; ++comp) {
+                        const double* v = nb[comp];
+                        out[comp] = v[2] - c * (v[0] - 4.0 * v[1] + 6.0 * v[2] - 4.0 * v[3] + v[4]);
+                    }
+                    rs.filtered[q] = out;
+                }
+            });
+            ParallelChunks(m, 4096, [&](std::size_t b, std::size_t e) {
+                for (std::size_t q = b; q < e; ++q)
+                    for (int comp = 0; comp < 3; ++comp) rs.sums[q].a[comp] = rs.filtered[q][comp];
+            });
+        }
+    }
+
+    // Population control: a node stays when it is outside the droppable tail of any channel.
+    rs.keep.assign(m, 0);
+    auto markKept = [&](auto magnitude) {
+        // Reference: the magnitude-weighted mean magnitude, Sum m^2 / Sum m (deterministic halving sums).
+        struct Moments {
+            double m1 = 0, m2 = 0;
+        };
+        const Moments mo = ReduceHalving<Moments>(
+            0, m, 4096,
+            [&](std::size_t b, std::size_t e) {
+                Moments r;
+                for (std::size_t q = b; q < e; ++q) {
+                    const double v = magnitude(rs.sums[q]);
+                    r.m1 += v;
+                    r.m2 += v * v;
+                }
+                return r;
+            },
+            [](Moments l, const Moments& r) { return Moments{l.m1 + r.m1, l.m2 + r.m2}; });
+        if (!(mo.m1 > 0)) return;
+        const double cut = double(set.remeshThreshold) * (mo.m2 / mo.m1);
+        ParallelChunks(m, 4096, [&](std::size_t b, std::size_t e) {
+            for (std::size_t q = b; q < e; ++q)
+                if (magnitude(rs.sums[q]) >= cut && magnitude(rs.sums[q]) > 0) rs.keep[q] = 1;
+        });
+    };
+    markKept([](const NodeSum& v) { return std::sqrt(v.a[0] * v.a[0] + v.a[1] * v.a[1] + v.a[2] * v.a[2]); });
+    if (heat) markKept([](const NodeSum& v) { return std::fabs(v.heat); });
+    if (fuel) {
+        markKept([](const NodeSum& v) { return std::fabs(v.fuel); });
+        markKept([](const NodeSum& v) { return std::fabs(v.flame); });
+    }
+    std::size_t kept = 0;
+    for (std::size_t q = 0; q < m; ++q) kept += rs.keep[q];
+    // A fixed capacity bounds the population: the weakest kept nodes (by vorticity) go first.
+    if (set.maxVortons && kept > set.maxVortons) {
+        rs.order.clear();
+        for (std::size_t q = 0; q < m; ++q)
+            if (rs.keep[q]) rs.order.push_back(std::uint32_t(q));
+        auto mag = [&](std::uint32_t q) {
+            const NodeSum& v = rs.sums[q];
+            return v.a[0] * v.a[0] + v.a[1] * v.a[1] + v.a[2] * v.a[2];
+        };
+        std::sort(rs.order.begin(), rs.order.end(), [&](std::uint32_t a, std::uint32_t c) {
+            const double ma = mag(a), mc = mag(c);
+            return ma < mc || (ma == mc && a < c);
+        });
+        for (std::size_t t = 0; t < kept - set.maxVortons; ++t) rs.keep[rs.order[t]] = 0;
+        kept = set.maxVortons;
+    }
+
+    // The new vortons, in lattice key order, written over the old arrays (within the reserved capacity).
+    rs.index.clear();
+    for (std::size_t q = 0; q < m; ++q)
+        if (rs.keep[q]) rs.index.push_back(std::uint32_t(q));
+    const float radius = float(h * std::cbrt(3.0 / (4.0 * kPi)));
+    // Volume of the new vortons in the units the kernels use (4/3 pi r^3 with the float radius), so that
+    // omega V reproduces alpha.
+    const double newVol = 4.0 / 3.0 * kPi * double(radius) * radius * radius;
+    s.MakeReplacement(rs.next, kept);
+    VortonSet& o = rs.next;
+    ParallelChunks(kept, 1024, [&](std::size_t b, std::size_t e) {
+        for (std::size_t t = b; t < e; ++t) {
+            const std::uint32_t q = rs.index[t];
+            const std::uint64_t key = rs.nodeKey[q];
+            const std::int64_t i = std::int64_t(key % span[0]) + box.lo[0];
+            const std::int64_t j = std::int64_t((key / span[0]) % span[1]) + box.lo[1];
+            const std::int64_t k = std::int64_t(key / (span[0] * span[1])) + box.lo[2];
+            const NodeSum& v = rs.sums[q];
+            o.pos.set(t, {float(i) * hf, float(j) * hf, float(k) * hf});
+            o.vort.set(t, {float(v.a[0] / newVol), float(v.a[1] / newVol), float(v.a[2] / newVol)});
+            o.radius[t] = radius;
+            const double iw = v.w > 0 ? 1.0 / v.w : 0.0;
+            o.vel.set(t, {float(v.vel[0] * iw), float(v.vel[1] * iw), float(v.vel[2] * iw)});
+            if (heat) o.temperature[t] = std::max(float(T0 + v.heat / newVol), 1e-3f * T0);
+            if (fuel) {
+                const float f = std::clamp(float(v.fuel / newVol), 0.0f, 1.0f);
+                o.fuel[t] = f;
+                o.flame[t] = std::clamp(float(v.flame / newVol), 0.0f, 1.0f - f);
+            }
+            if (ages) {
+                o.age[t] = float(v.age * iw);
+                o.lifetime[t] = v.wLife > 0 ? float(v.life / v.wLife) : 0.0f;
+            }
+        }
+    });
+    s.Replace(rs.next);  // the heat residual and the jerk history restart (their remesh policy)
+    rep.ran = true;
+    rep.after = kept;
+    return rep;
+}
+
+}  // namespace vorton::detail
