@@ -112,6 +112,8 @@ const std::vector<SettingFlag>& SettingFlags() {
          [](Str f, Str v, S* s) { return Float(f, v, 0.0f, 1e6f, false, &s->settings.remeshSpacing); }, NeedsRemesh, true},
         {"remesh-threshold", "E", "remesh drops nodes below E of the typical node value, in [0, 0.1]",
          [](Str f, Str v, S* s) { return Float(f, v, 0.0f, 0.1f, false, &s->settings.remeshThreshold); }, NeedsRemesh, true},
+        {"remesh-drop", "F", "remesh also drops the weakest nodes summing to F of the total, in [0, 0.1]",
+         [](Str f, Str v, S* s) { return Float(f, v, 0.0f, 0.1f, false, &s->settings.remeshDropFraction); }, NeedsRemesh, true},
         {"remesh-filter", "S", "remesh lattice filter in [0, 1]: lattice-scale noise x (1 - S)",
          [](Str f, Str v, S* s) { return Float(f, v, 0.0f, 1.0f, false, &s->settings.remeshFilter); }, NeedsRemesh, true},
         {"relaxation", "F", "relax vorticity directions towards curl u, F in [0, 1] per step, 0 = off",

@@ -76,7 +76,7 @@ struct Settings {
     float poissonTolerance = 1e-4f;  ///< Multigrid stops when |residual| / |rhs| < this. Typical 1e-4.
     int poissonMaxCycles = 30;       ///< Cap on V-cycles per solve. Typical 30.
     Regrid regrid = Regrid::None;    ///< PIC regrid of sources for grid methods. Typical None.
-    Integrator integrator = Integrator::Euler;  ///< Typical Euler (reference) or Midpoint.
+    Integrator integrator = Integrator::VortonMidpoint;  ///< Typical Euler (reference) or Midpoint.
 
     // --- Fluid -------------------------------------------------------------------------------------
     /// Kinematic viscosity nu in m^2/s for PSE diffusion of vorticity; 0 disables the stage. Typical 0.01.
@@ -106,7 +106,7 @@ struct Settings {
     /// Remesh the vortons every remeshInterval steps: strengths redistributed onto a lattice with the M4'
     /// kernel (src/particles/remesh.h), restoring the overlap and regularity that Lagrangian distortion
     /// destroys. 0 disables. Typical 5.
-    int remeshInterval = 0;
+    int remeshInterval = 5;
     /// Lattice spacing of the remesh in m; 0 = automatic: the spacing whose cell holds one vorton's volume,
     /// cbrt(mean 4/3 pi r^3). Typical 0.
     float remeshSpacing = 0.0f;
@@ -114,14 +114,18 @@ struct Settings {
     /// fuel, flame), its magnitude is below this fraction of the channel's magnitude-weighted mean
     /// magnitude (Sum m^2 / Sum m: the typical value of the nodes that carry the channel, insensitive to
     /// a spike and to a faint halo). In [0, 0.1]. Typical 1e-3.
-    float remeshThreshold = 1e-3f;
+    float remeshThreshold = 1e-2f;
+    /// Population control of the remesh, second rule: in every channel the weakest nodes whose magnitudes
+    /// sum to at most this fraction of the channel's total are dropped too (a halo of many faint nodes
+    /// that each pass the threshold). In [0, 0.1]. Typical 1e-2.
+    float remeshDropFraction = 1e-2f;
     /// Lattice filter of the remesh, s in [0, 1]: the lattice-scale (Nyquist) mode of the remeshed
     /// vorticity is multiplied by 1 - s per axis, a mode of wavenumber k by 1 - s sin^4(k h / 2)
     /// (src/particles/remesh.h). 0 disables. Typical 0.5.
-    float remeshFilter = 0.0f;
+    float remeshFilter = 0.5f;
     /// Pedrizzetti relaxation of the vorticity towards the curl of the velocity field, per step:
     /// omega <- (1 - f) omega + f curl u (src/physics/relaxation.h). In [0, 1]; 0 disables. Typical 0.3.
-    float relaxation = 0.0f;
+    float relaxation = 0.3f;
 
     // --- Stability: adaptive sub-stepping (docs/robustness.md) ---------------------------------------
     /// Splits a step into n equal sub-steps when the step would exceed a limit below: n is the smallest

@@ -76,6 +76,8 @@ Status Validate(const Settings& s) {
     c.NonNegative("remeshSpacing", s.remeshSpacing);
     c.Require(std::isfinite(s.remeshThreshold) && s.remeshThreshold >= 0 && s.remeshThreshold <= 0.1f,
               "remeshThreshold", s.remeshThreshold, "must be in [0, 0.1]");
+    c.Require(std::isfinite(s.remeshDropFraction) && s.remeshDropFraction >= 0 && s.remeshDropFraction <= 0.1f,
+              "remeshDropFraction", s.remeshDropFraction, "must be in [0, 0.1]");
     c.Require(std::isfinite(s.remeshFilter) && s.remeshFilter >= 0 && s.remeshFilter <= 1, "remeshFilter",
               s.remeshFilter, "must be in [0, 1] (0 = off)");
     c.Require(std::isfinite(s.relaxation) && s.relaxation >= 0 && s.relaxation <= 1, "relaxation", s.relaxation,

@@ -253,29 +253,31 @@ RemeshReport Remesh(const Settings& set, VortonSet& s, RemeshScratch& rs) {
 
     // Population control: a node stays when it is outside the droppable tail of any channel.
     rs.keep.assign(m, 0);
+    // A node stays when, in some channel, it is above the threshold and outside the droppable tail.
     auto markKept = [&](auto magnitude) {
-        // Reference: the magnitude-weighted mean magnitude, Sum m^2 / Sum m (deterministic halving sums).
-        struct Moments {
-            double m1 = 0, m2 = 0;
-        };
-        const Moments mo = ReduceHalving<Moments>(
-            0, m, 4096,
-            [&](std::size_t b, std::size_t e) {
-                Moments r;
-                for (std::size_t q = b; q < e; ++q) {
-                    const double v = magnitude(rs.sums[q]);
-                    r.m1 += v;
-                    r.m2 += v * v;
-                }
-                return r;
-            },
-            [](Moments l, const Moments& r) { return Moments{l.m1 + r.m1, l.m2 + r.m2}; });
-        if (!(mo.m1 > 0)) return;
-        const double cut = double(set.remeshThreshold) * (mo.m2 / mo.m1);
+        rs.ranked.resize(m);
         ParallelChunks(m, 4096, [&](std::size_t b, std::size_t e) {
-            for (std::size_t q = b; q < e; ++q)
-                if (magnitude(rs.sums[q]) >= cut && magnitude(rs.sums[q]) > 0) rs.keep[q] = 1;
+            for (std::size_t q = b; q < e; ++q) rs.ranked[q] = {magnitude(rs.sums[q]), std::uint32_t(q)};
         });
+        // Totals in node order (serial: deterministic), the reference Sum m^2 / Sum m.
+        double m1 = 0, m2 = 0;
+        for (std::size_t q = 0; q < m; ++q) {
+            m1 += rs.ranked[q].value;
+            m2 += rs.ranked[q].value * rs.ranked[q].value;
+        }
+        if (!(m1 > 0)) return;
+        const double cut = double(set.remeshThreshold) * (m2 / m1);
+        // Ascending magnitude, ties by node (lattice key order): a total order, so any sort agrees.
+        tbb::parallel_sort(rs.ranked.begin(), rs.ranked.end());
+        const double budget = double(set.remeshDropFraction) * m1;
+        double dropped = 0;
+        std::size_t q = 0;
+        for (; q < m; ++q) {
+            const double v = rs.ranked[q].value;
+            if (v >= cut && dropped + v > budget) break;
+            dropped += v;
+        }
+        for (; q < m; ++q) rs.keep[rs.ranked[q].id] = 1;
     };
     markKept([](const NodeSum& v) { return std::sqrt(v.a[0] * v.a[0] + v.a[1] * v.a[1] + v.a[2] * v.a[2]); });
     if (heat) markKept([](const NodeSum& v) { return std::fabs(v.heat); });

@@ -49,6 +49,12 @@ struct RemeshScratch {
     std::vector<Keyed> sorted;        ///< Vortons by support cell.
     std::vector<std::uint64_t> cellKey, nodeKey;
     std::vector<std::uint32_t> cellStart, order, index;
+    struct Ranked {
+        double value;
+        std::uint32_t id;
+        bool operator<(const Ranked& o) const { return value < o.value || (value == o.value && id < o.id); }
+    };
+    std::vector<Ranked> ranked;
     std::vector<NodeSum> sums;
     std::vector<std::uint8_t> keep;
     std::vector<std::array<double, 3>> filtered;

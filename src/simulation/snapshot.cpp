@@ -84,6 +84,7 @@ std::vector<Field> SettingsFields(const Settings& s) {
     F("remeshSpacing", s.remeshSpacing);
     F("remeshThreshold", s.remeshThreshold);
     F("remeshFilter", s.remeshFilter);
+    F("remeshDropFraction", s.remeshDropFraction);
     F("relaxation", s.relaxation);
     V("ambientVelocity", s.ambientVelocity);
     V("gravity", s.gravity);
