@@ -116,6 +116,8 @@ const std::vector<SettingFlag>& SettingFlags() {
          [](Str f, Str v, S* s) { return Float(f, v, 0.0f, 0.1f, false, &s->settings.remeshDropFraction); }, NeedsRemesh, true},
         {"remesh-filter", "S", "remesh lattice filter in [0, 1]: lattice-scale noise x (1 - S)",
          [](Str f, Str v, S* s) { return Float(f, v, 0.0f, 1.0f, false, &s->settings.remeshFilter); }, NeedsRemesh, true},
+        {"smagorinsky", "C", "Smagorinsky constant of the subgrid eddy viscosity at each remesh, 0 = off",
+         [](Str f, Str v, S* s) { return Float(f, v, 0.0f, 1.0f, false, &s->settings.smagorinsky); }, NeedsRemesh, true},
         {"relaxation", "F", "relax vorticity directions towards curl u, F in [0, 1] per step, 0 = off",
          [](Str f, Str v, S* s) { return Float(f, v, 0.0f, 1.0f, false, &s->settings.relaxation); }, NeedsGridVelocity, true},
         {"viscosity", "NU", "kinematic viscosity in m^2/s, 0 = inviscid",

@@ -123,6 +123,9 @@ struct Settings {
     /// vorticity is multiplied by 1 - s per axis, a mode of wavenumber k by 1 - s sin^4(k h / 2)
     /// (src/particles/remesh.h). 0 disables. Typical 0.5.
     float remeshFilter = 0.5f;
+    /// Smagorinsky constant C_s of the subgrid-scale eddy viscosity nu_t = (C_s h)^2 |S| applied to the
+    /// vorticity at each remesh (src/particles/remesh_sfs.h; needs remeshing). 0 disables. Typical 0.17.
+    float smagorinsky = 0.17f;
     /// Pedrizzetti relaxation of the vorticity towards the curl of the velocity field, per step:
     /// omega <- (1 - f) omega + f curl u (src/physics/relaxation.h). In [0, 1]; 0 disables. Typical 0.3.
     float relaxation = 0.3f;

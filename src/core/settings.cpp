@@ -80,6 +80,8 @@ Status Validate(const Settings& s) {
               "remeshDropFraction", s.remeshDropFraction, "must be in [0, 0.1]");
     c.Require(std::isfinite(s.remeshFilter) && s.remeshFilter >= 0 && s.remeshFilter <= 1, "remeshFilter",
               s.remeshFilter, "must be in [0, 1] (0 = off)");
+    c.Require(std::isfinite(s.smagorinsky) && s.smagorinsky >= 0 && s.smagorinsky <= 1, "smagorinsky", s.smagorinsky,
+              "must be in [0, 1] (0 = off)");
     c.Require(std::isfinite(s.relaxation) && s.relaxation >= 0 && s.relaxation <= 1, "relaxation", s.relaxation,
               "must be in [0, 1] (0 = off)");
     c.Vec("ambientVelocity", s.ambientVelocity);

@@ -13,6 +13,8 @@
 #include <oneapi/tbb/parallel_sort.h>
 
 #include "core/parallel.h"
+#include "grid/uniform_grid.h"
+#include "particles/remesh_sfs.h"
 
 namespace vorton::detail {
 
@@ -34,13 +36,14 @@ float M4Prime(float t) {
     return 0.0f;
 }
 
-RemeshReport RemeshIfDue(const Settings& set, std::uint64_t step, VortonSet& vortons, RemeshScratch& rs) {
+RemeshReport RemeshIfDue(const Settings& set, std::uint64_t step, float dt, VelocityContext* vc,
+                         VortonSet& vortons, RemeshScratch& rs) {
     const int k = set.remeshInterval;
     if (k <= 0 || (step + 1) % std::uint64_t(k) != 0) return {};
-    return Remesh(set, vortons, rs);
+    return Remesh(set, vortons, rs, float(k) * dt, vc);
 }
 
-RemeshReport Remesh(const Settings& set, VortonSet& s, RemeshScratch& rs) {
+RemeshReport Remesh(const Settings& set, VortonSet& s, RemeshScratch& rs, float sfsTime, VelocityContext* vc) {
     RemeshReport rep;
     const std::size_t n = s.Count();
     rep.before = n;
@@ -249,6 +252,39 @@ RemeshReport Remesh(const Settings& set, VortonSet& s, RemeshScratch& rs) {
                     for (int comp = 0; comp < 3; ++comp) rs.sums[q].a[comp] = rs.filtered[q][comp];
             });
         }
+    }
+
+    // Subgrid-scale eddy viscosity (remesh_sfs.h), |S| from the node Jacobian at each lattice node.
+    if (set.smagorinsky > 0.0f && sfsTime > 0.0f) {
+        rs.strain.resize(m);
+        if (vc && vc->hasNodeVelocity && !vc->hasNodeJacobian) {
+            NodeJacobian(vc->velocityGrid, vc->nodeVelocity, vc->nodeJacobian);
+            vc->hasNodeJacobian = true;
+        }
+        const bool jac = vc && vc->hasNodeJacobian;
+        ParallelChunks(m, 1024, [&](std::size_t b, std::size_t e) {
+            float J[9];
+            for (std::size_t q = b; q < e; ++q) {
+                const std::uint64_t key = rs.nodeKey[q];
+                const Vec3 x{float(std::int64_t(key % span[0]) + box.lo[0]) * hf,
+                             float(std::int64_t((key / span[0]) % span[1]) + box.lo[1]) * hf,
+                             float(std::int64_t(key / (span[0] * span[1])) + box.lo[2]) * hf};
+                if (jac && vc->velocityGrid.Contains(x)) {
+                    InterpolateJacobian(vc->velocityGrid, vc->nodeJacobian, x, J);
+                    double ss = 0;
+                    for (int i = 0; i < 3; ++i)
+                        for (int j = 0; j < 3; ++j) {
+                            const double sij = 0.5 * (double(J[3 * i + j]) + double(J[3 * j + i]));
+                            ss += sij * sij;
+                        }
+                    rs.strain[q] = float(std::sqrt(2.0 * ss));
+                } else {
+                    const double* a = rs.sums[q].a;
+                    rs.strain[q] = float(std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]) / (h * h * h));
+                }
+            }
+        });
+        SubgridDiffusion(rs, span, h, double(sfsTime), double(set.smagorinsky));
     }
 
     // Population control: a node stays when it is outside the droppable tail of any channel.

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "core/particle_sets.h"
+#include "velocity/velocity_stage.h"
 #include "vorton/settings.h"
 
 namespace vorton::detail {
@@ -58,6 +59,7 @@ struct RemeshScratch {
     std::vector<NodeSum> sums;
     std::vector<std::uint8_t> keep;
     std::vector<std::array<double, 3>> filtered;
+    std::vector<float> strain;        ///< |S| per lattice node (the SFS model, remesh_sfs.h).
     VortonSet next;                   ///< The population being built.
 };
 
@@ -73,10 +75,14 @@ struct RemeshReport {
 
 /// Runs the remesh when step (the index of the step being completed, from 0) calls for it: every
 /// remeshInterval steps. Returns what it did.
-RemeshReport RemeshIfDue(const Settings& settings, std::uint64_t step, VortonSet& vortons, RemeshScratch& scratch);
+/// vc (may be null): the step's velocity context, whose node Jacobian gives the SFS model its strain; dt:
+/// the step (the SFS model acts over remeshInterval steps of it).
+RemeshReport RemeshIfDue(const Settings& settings, std::uint64_t step, float dt, VelocityContext* vc,
+                         VortonSet& vortons, RemeshScratch& scratch);
 
 /// Runs the remesh now (tests).
-RemeshReport Remesh(const Settings& settings, VortonSet& vortons, RemeshScratch& scratch);
+RemeshReport Remesh(const Settings& settings, VortonSet& vortons, RemeshScratch& scratch, float sfsTime = 0.0f,
+                    VelocityContext* vc = nullptr);
 
 /// M4' (exposed for tests).
 float M4Prime(float t);

@@ -85,6 +85,7 @@ std::vector<Field> SettingsFields(const Settings& s) {
     F("remeshThreshold", s.remeshThreshold);
     F("remeshFilter", s.remeshFilter);
     F("remeshDropFraction", s.remeshDropFraction);
+    F("smagorinsky", s.smagorinsky);
     F("relaxation", s.relaxation);
     V("ambientVelocity", s.ambientVelocity);
     V("gravity", s.gravity);
