@@ -76,7 +76,7 @@ struct Settings {
     float poissonTolerance = 1e-4f;  ///< Multigrid stops when |residual| / |rhs| < this. Typical 1e-4.
     int poissonMaxCycles = 30;       ///< Cap on V-cycles per solve. Typical 30.
     Regrid regrid = Regrid::None;    ///< PIC regrid of sources for grid methods. Typical None.
-    Integrator integrator = Integrator::VortonMidpoint;  ///< Typical Euler (reference) or Midpoint.
+    Integrator integrator = Integrator::Euler;  ///< Typical Euler (reference) or VortonMidpoint (long runs).
 
     // --- Fluid -------------------------------------------------------------------------------------
     /// Kinematic viscosity nu in m^2/s for PSE diffusion of vorticity; 0 disables the stage. Typical 0.01.
@@ -105,8 +105,9 @@ struct Settings {
     // --- Long-run regularity (docs/robustness.md) ---------------------------------------------------
     /// Remesh the vortons every remeshInterval steps: strengths redistributed onto a lattice with the M4'
     /// kernel (src/particles/remesh.h), restoring the overlap and regularity that Lagrangian distortion
-    /// destroys. 0 disables. Typical 5.
-    int remeshInterval = 5;
+    /// destroys. 0 disables (the default: not every scene is stable with it yet, docs/robustness.md);
+    /// the long-run configuration there uses 5.
+    int remeshInterval = 0;
     /// Lattice spacing of the remesh in m; 0 = automatic: the spacing whose cell holds one vorton's volume,
     /// cbrt(mean 4/3 pi r^3). Typical 0.
     float remeshSpacing = 0.0f;
@@ -125,10 +126,11 @@ struct Settings {
     float remeshFilter = 0.5f;
     /// Smagorinsky constant C_s of the subgrid-scale eddy viscosity nu_t = (C_s h)^2 |S| applied to the
     /// vorticity at each remesh (src/particles/remesh_sfs.h; needs remeshing). 0 disables. Typical 0.17.
-    float smagorinsky = 0.17f;
-    /// Pedrizzetti relaxation of the vorticity towards the curl of the velocity field, per step:
-    /// omega <- (1 - f) omega + f curl u (src/physics/relaxation.h). In [0, 1]; 0 disables. Typical 0.3.
-    float relaxation = 0.3f;
+    float smagorinsky = 0.0f;
+    /// Pedrizzetti relaxation of the vorticity's direction towards the curl of the velocity field, per step,
+    /// magnitude kept (src/physics/relaxation.h; needs a method with node velocities, not direct-vortons).
+    /// In [0, 1]; 0 disables. Typical 0.3.
+    float relaxation = 0.0f;
 
     // --- Stability: adaptive sub-stepping (docs/robustness.md) ---------------------------------------
     /// Splits a step into n equal sub-steps when the step would exceed a limit below: n is the smallest

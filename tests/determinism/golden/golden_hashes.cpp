@@ -41,9 +41,11 @@ struct Case {
 
 // Options: "-" or a comma list of integrator=NAME, substeps (adaptive sub-stepping on), restore=K (save a
 // snapshot after step K, restore it into a new simulation, run the rest there; the uninterrupted run must
-// give the same hash).
+// give the same hash), longrun (the long-run configuration of docs/robustness.md: vorton-midpoint, remesh
+// every 5 steps, relaxation 0.3, Smagorinsky 0.17).
 struct Options {
     Integrator integrator = Integrator::Euler;
+    bool longRun = false;
     bool substeps = false;
     int restoreAt = -1;
 };
@@ -65,6 +67,8 @@ bool ParseOptions(const Case& c, const std::string& where, Options* o) {
     for (std::string item; std::getline(ss, item, ',');) {
         if (item == "substeps") {
             o->substeps = true;
+        } else if (item == "longrun") {
+            o->longRun = true;
         } else if (item.rfind("integrator=", 0) == 0) {
             if (!Parse(item.substr(11), &o->integrator))
                 return Fail(where + ": options: unknown integrator '" + item.substr(11) + "'");
@@ -74,7 +78,7 @@ bool ParseOptions(const Case& c, const std::string& where, Options* o) {
                 return Fail(where + ": options: restore=" + item.substr(8) + " must be in [1, steps)");
         } else {
             return Fail(where + ": options: unknown option '" + item +
-                        "' (integrator=NAME, substeps, restore=K)");
+                        "' (integrator=NAME, substeps, restore=K, longrun)");
         }
     }
     return true;
@@ -112,6 +116,12 @@ std::string RunCase(const Case& c, int threads, const std::string& where) {
     if (!Parse(c.method, &scene.settings.velocityMethod))
         return Error(where + ": unknown method '" + c.method + "'");
     scene.settings.integrator = o.integrator;
+    if (o.longRun) {
+        scene.settings.integrator = Integrator::VortonMidpoint;
+        scene.settings.remeshInterval = 5;
+        scene.settings.relaxation = 0.3f;
+        scene.settings.smagorinsky = 0.17f;
+    }
     scene.settings.adaptiveSubsteps = scene.settings.adaptiveSubsteps || o.substeps;
     scene.settings.threads = threads;
     auto make = [&]() {
