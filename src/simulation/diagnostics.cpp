@@ -2,12 +2,7 @@
 // Diagnostics in double precision, summed by deterministic recursive halving (SPEC §12).
 //   total vorticity  Sum alpha,            linear impulse  I = 1/2 Sum x cross alpha,
 //   angular impulse  A = 1/3 Sum x cross (x cross alpha),   enstrophy  Sum |omega|^2 V,
-//   energy           E = Sum u . ((x - c) cross alpha)  (Saffman, "Vortex Dynamics" §3.2, fluid at rest at
-//                    infinity), about the |omega|-weighted centroid c: the continuum value does not depend on
-//                    the origin (Int u x omega = 0), but the discrete Sum alpha x u is not exactly zero, and
-//                    about the world origin a ring that has travelled 100 m multiplies that error by 100 m
-//                    (the remeshed ring's energy wandered by +-20 % so, while its enstrophy decayed smoothly).
-//                    One pass: Sum u . ((x - c) x alpha) = Sum u . (x x alpha) - c . Sum (alpha x u).
+//   energy           E = Sum u . (x cross alpha)  (Saffman, "Vortex Dynamics" §3.2, fluid at rest at infinity).
 #include "simulation/diagnostics.h"
 
 #include <algorithm>
@@ -29,7 +24,6 @@ constexpr double kFourThirdsPi = 4.18879020478639098;
 struct Sums {
     double w[3] = {0, 0, 0}, li[3] = {0, 0, 0}, ai[3] = {0, 0, 0}, cen[3] = {0, 0, 0};
     double enstrophy = 0, energy = 0, weight = 0, maxSpeed = 0;
-    double au[3] = {0, 0, 0};  // Sum alpha x u
 };
 
 Sums CombineSums(const Sums& a, const Sums& b) {
@@ -39,7 +33,6 @@ Sums CombineSums(const Sums& a, const Sums& b) {
         r.li[k] = a.li[k] + b.li[k];
         r.ai[k] = a.ai[k] + b.ai[k];
         r.cen[k] = a.cen[k] + b.cen[k];
-        r.au[k] = a.au[k] + b.au[k];
     }
     r.enstrophy = a.enstrophy + b.enstrophy;
     r.energy = a.energy + b.energy;
@@ -89,9 +82,6 @@ Diagnostics ComputeDiagnostics(const Simulation::Impl& sim) {
             if (haveVel) {
                 const double u[3] = {sim.vortons.vel.x[i], sim.vortons.vel.y[i], sim.vortons.vel.z[i]};
                 s.energy += u[0] * xa[0] + u[1] * xa[1] + u[2] * xa[2];
-                double au[3];
-                CrossD(a, u, au);
-                for (int k = 0; k < 3; ++k) s.au[k] += au[k];
                 s.maxSpeed = std::max(s.maxSpeed, std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
             }
         }
@@ -105,7 +95,7 @@ Diagnostics ComputeDiagnostics(const Simulation::Impl& sim) {
         d.centroid[k] = s.weight > 0 ? s.cen[k] / s.weight : 0.0;
     }
     d.enstrophy = s.enstrophy;
-    d.energy = s.energy - (d.centroid[0] * s.au[0] + d.centroid[1] * s.au[1] + d.centroid[2] * s.au[2]);
+    d.energy = s.energy;
     double tmax = 0;
     if (sim.tracers.vel.size() == sim.tracers.pos.size() && sim.tracers.vel.size() > 0)
         tmax = sim.arena->execute([&] {

@@ -122,6 +122,20 @@ TEST(DemoCli, EveryHelpFlagTakesEffectOrSaysWhy) {
     changesHash("--regrid", "--regrid pic");
     refused("--regrid pic --velocity tree-vortons", "--regrid pic: velocity is tree-vortons");
     changesHash("--integrator", "--integrator midpoint");
+    changesHash("--integrator", "--integrator vorton-midpoint");
+    changesHash("--remesh", "--remesh 1");
+    {
+        const std::string remeshBase = kSim + " --remesh 1";
+        const std::string remeshHash = Hash(RunCli(remeshBase));
+        changesHash("--remesh-spacing", "--remesh-spacing 0.2", remeshBase, &remeshHash);
+        changesHash("--remesh-threshold", "--remesh-threshold 0.05", remeshBase, &remeshHash);
+        changesHash("--remesh-drop", "--remesh-drop 0.05", remeshBase, &remeshHash);
+        changesHash("--remesh-filter", "--remesh-filter 1", remeshBase, &remeshHash);
+        changesHash("--smagorinsky", "--smagorinsky 0.17", remeshBase, &remeshHash);
+        refused("--remesh-filter 1", "--remesh-filter 1: remeshing is off in this scene; turn it on with --remesh K");
+    }
+    changesHash("--relaxation", "--relaxation 0.3");
+    refused("--relaxation 0.3 --velocity direct-vortons", "--relaxation 0.3: velocity is direct-vortons");
     changesHash("--viscosity", "--viscosity 0.1");
     changesHash("--heat", "--heat");  // the temperature channel is part of the state
     changesHash("--diffusivity", "--diffusivity 0.5", heatBase, &heatBaseline);

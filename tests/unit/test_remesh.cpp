@@ -80,6 +80,7 @@ TEST(Remesh, ConservesCirculationImpulseSecondMomentAndHeat) {
     Settings s;
     s.heat = true;
     s.remeshThreshold = 0.0f;  // keep every node: the moments are then exact up to rounding
+    s.remeshDropFraction = 0.0f;
     s.remeshFilter = 0.0f;
     detail::VortonSet v;
     Blob(v, s);
@@ -99,6 +100,7 @@ TEST(Remesh, ConservesCirculationImpulseSecondMomentAndHeat) {
 TEST(Remesh, LatticeAlignedPopulationIsUnchanged) {
     Settings s;
     s.remeshThreshold = 0.0f;
+    s.remeshDropFraction = 0.0f;
     s.remeshFilter = 0.0f;
     detail::VortonSet v;
     v.Configure(s);
@@ -126,6 +128,7 @@ TEST(Remesh, ThresholdDropsOnlyTheFaintHalo) {
     s.heat = true;
     s.remeshFilter = 0.0f;
     s.remeshThreshold = 1e-2f;
+    s.remeshDropFraction = 0.0f;
     detail::VortonSet v;
     Blob(v, s);
     const Moments before = Measure(v, s.ambientTemperature);
