@@ -12,6 +12,7 @@
 
 #include <oneapi/tbb/parallel_sort.h>
 
+#include "core/ieee_math.h"
 #include "core/parallel.h"
 #include "grid/uniform_grid.h"
 #include "particles/remesh_sfs.h"
@@ -61,7 +62,7 @@ RemeshReport Remesh(const Settings& set, VortonSet& s, RemeshScratch& rs, float 
                 return acc;
             },
             [](double a, double c) { return a + c; });
-        h = std::cbrt(4.0 / 3.0 * kPi * sumR3 / double(n));
+        h = Cbrt(4.0 / 3.0 * kPi * sumR3 / double(n));  // own IEEE-only cbrt: same bits on every platform
     }
     const float hf = float(h);
     rep.spacing = hf;
@@ -344,7 +345,7 @@ RemeshReport Remesh(const Settings& set, VortonSet& s, RemeshScratch& rs, float 
     rs.index.clear();
     for (std::size_t q = 0; q < m; ++q)
         if (rs.keep[q]) rs.index.push_back(std::uint32_t(q));
-    const float radius = float(h * std::cbrt(3.0 / (4.0 * kPi)));
+    const float radius = float(h * Cbrt(3.0 / (4.0 * kPi)));
     // Volume of the new vortons in the units the kernels use (4/3 pi r^3 with the float radius), so that
     // omega V reproduces alpha.
     const double newVol = 4.0 / 3.0 * kPi * double(radius) * radius * radius;
