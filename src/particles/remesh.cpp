@@ -110,6 +110,13 @@ RemeshReport Remesh(const Settings& set, VortonSet& s, RemeshScratch& rs, float 
         return (std::uint64_t(k - box.lo[2]) * span[1] + std::uint64_t(j - box.lo[1])) * span[0] +
                std::uint64_t(i - box.lo[0]);
     };
+    struct Node {
+        std::int64_t i, j, k;
+    };
+    auto nodeOf = [&](std::uint64_t key) {
+        return Node{std::int64_t(key % span[0]) + box.lo[0], std::int64_t((key / span[0]) % span[1]) + box.lo[1],
+                    std::int64_t(key / (span[0] * span[1])) + box.lo[2]};
+    };
 
     // Vortons sorted by support cell (key, then id: a total order, so any sort gives the same result).
     rs.sorted.resize(n);
@@ -164,9 +171,7 @@ RemeshReport Remesh(const Settings& set, VortonSet& s, RemeshScratch& rs, float 
     ParallelChunks(m, 256, [&](std::size_t b, std::size_t e) {
         for (std::size_t q = b; q < e; ++q) {
             const std::uint64_t key = rs.nodeKey[q];
-            const std::int64_t i = std::int64_t(key % span[0]) + box.lo[0];
-            const std::int64_t j = std::int64_t((key / span[0]) % span[1]) + box.lo[1];
-            const std::int64_t k = std::int64_t(key / (span[0] * span[1])) + box.lo[2];
+            const auto [i, j, k] = nodeOf(key);
             NodeSum sum;
             for (std::int64_t ck = k - 3; ck <= k; ++ck) {
                 if (ck < box.lo[2] || ck > box.hi[2]) continue;
@@ -267,9 +272,8 @@ RemeshReport Remesh(const Settings& set, VortonSet& s, RemeshScratch& rs, float 
             float J[9];
             for (std::size_t q = b; q < e; ++q) {
                 const std::uint64_t key = rs.nodeKey[q];
-                const Vec3 x{float(std::int64_t(key % span[0]) + box.lo[0]) * hf,
-                             float(std::int64_t((key / span[0]) % span[1]) + box.lo[1]) * hf,
-                             float(std::int64_t(key / (span[0] * span[1])) + box.lo[2]) * hf};
+                const Node nd = nodeOf(key);
+                const Vec3 x{float(nd.i) * hf, float(nd.j) * hf, float(nd.k) * hf};
                 if (jac && vc->velocityGrid.Contains(x)) {
                     InterpolateJacobian(vc->velocityGrid, vc->nodeJacobian, x, J);
                     double ss = 0;
@@ -355,9 +359,7 @@ RemeshReport Remesh(const Settings& set, VortonSet& s, RemeshScratch& rs, float 
         for (std::size_t t = b; t < e; ++t) {
             const std::uint32_t q = rs.index[t];
             const std::uint64_t key = rs.nodeKey[q];
-            const std::int64_t i = std::int64_t(key % span[0]) + box.lo[0];
-            const std::int64_t j = std::int64_t((key / span[0]) % span[1]) + box.lo[1];
-            const std::int64_t k = std::int64_t(key / (span[0] * span[1])) + box.lo[2];
+            const auto [i, j, k] = nodeOf(key);
             const NodeSum& v = rs.sums[q];
             o.pos.set(t, {float(i) * hf, float(j) * hf, float(k) * hf});
             o.vort.set(t, {float(v.a[0] / newVol), float(v.a[1] / newVol), float(v.a[2] / newVol)});
