@@ -155,7 +155,9 @@ std::uint64_t RingHash(int threads, int steps, int snapshotAt, std::uint64_t* re
     std::vector<std::uint8_t> snap;
     for (int i = 0; i < steps; ++i) {
         EXPECT_TRUE(sim->Step(1.0f / 30.0f).ok());
-        if (i + 1 == snapshotAt) EXPECT_TRUE(sim->SaveSnapshot(&snap).ok());
+        if (i + 1 == snapshotAt) {
+            EXPECT_TRUE(sim->SaveSnapshot(&snap).ok());
+        }
     }
     if (restored) {
         auto again = Simulation::Create(s, nullptr);
