@@ -152,7 +152,10 @@ Status ParseCompareList(const std::string& list, const io::Scene& scene, std::ve
 }
 
 Status CheckBaseFlags(const Options& o, const io::Scene& scene, const std::vector<CompareSetting>& settings) {
-    for (const auto& [flag, value] : o.settings) {
+    for (const auto& setting : o.settings) {
+        // Named references, not a structured binding: clang 14 cannot capture a binding in the lambda below.
+        const auto& flag = setting.first;
+        const auto& value = setting.second;
         Status why;
         bool effective = false;
         for (const CompareSetting& cs : settings) {
