@@ -186,6 +186,7 @@ void ExpectSameChannels(const Set& a, const Set& b, const std::string& scene) {
         EXPECT_EQ(a.Has(c), b.Has(c)) << scene << ": " << Set::kKind << " " << info.name;
         for (int k = 0; k < x.components; ++k) {
             ASSERT_EQ(x.c[k]->size(), y.c[k]->size()) << scene << ": " << Set::kKind << " " << info.name;
+            if (x.c[k]->empty()) continue;  // memcmp on the null data of an empty vector is undefined (UBSan)
             EXPECT_EQ(0, std::memcmp(x.c[k]->data(), y.c[k]->data(), 4 * x.c[k]->size()))
                 << scene << ": " << Set::kKind << " " << info.name;
         }
