@@ -114,6 +114,8 @@ const std::vector<SettingFlag>& SettingFlags() {
          [](Str f, Str v, S* s) { return Float(f, v, 0.0f, 0.1f, false, &s->settings.remeshThreshold); }, NeedsRemesh, true},
         {"remesh-drop", "F", "remesh also drops the weakest nodes summing to F of the total, in [0, 0.1]",
          [](Str f, Str v, S* s) { return Float(f, v, 0.0f, 0.1f, false, &s->settings.remeshDropFraction); }, NeedsRemesh, true},
+        {"remesh-growth", "G", "remesh keeps at most G x the vortons it found (coarser lattice beyond), 0 = off",
+         [](Str f, Str v, S* s) { return Float(f, v, 0.0f, 8.0f, false, &s->settings.remeshGrowth); }, NeedsRemesh, true},
         {"remesh-filter", "S", "remesh lattice filter in [0, 1]: lattice-scale noise x (1 - S)",
          [](Str f, Str v, S* s) { return Float(f, v, 0.0f, 1.0f, false, &s->settings.remeshFilter); }, NeedsRemesh, true},
         {"smagorinsky", "C", "Smagorinsky constant of the subgrid eddy viscosity at each remesh, 0 = off",

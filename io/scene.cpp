@@ -160,6 +160,7 @@ void ParseSimulation(const json& j, Scene* scene) {
     s.remeshThreshold = float(o.Number("remesh_threshold", s.remeshThreshold, 0, 0.1));
     s.remeshFilter = float(o.Number("remesh_filter", s.remeshFilter, 0, 1));
     s.remeshDropFraction = float(o.Number("remesh_drop_fraction", s.remeshDropFraction, 0, 0.1));
+    s.remeshGrowth = float(o.Number("remesh_growth", s.remeshGrowth, 0, 8));
     s.smagorinsky = float(o.Number("smagorinsky", s.smagorinsky, 0, 1));
     s.relaxation = float(o.Number("relaxation", s.relaxation, 0, 1));
     s.ambientVelocity = o.Vector("ambient_velocity", s.ambientVelocity);

@@ -120,6 +120,10 @@ struct Settings {
     /// sum to at most this fraction of the channel's total are dropped too (a halo of many faint nodes
     /// that each pass the threshold). In [0, 0.1]. Typical 1e-2.
     float remeshDropFraction = 1e-2f;
+    /// Growth cap of the remesh: a remesh may leave at most remeshGrowth times the vortons it found; beyond
+    /// it the lattice coarsens (spacing x cbrt(kept / allowed)) so that a spreading flow keeps its cost and
+    /// loses resolution instead (src/particles/remesh.h). 0 disables; else in [1, 8]. Typical 1.1.
+    float remeshGrowth = 0.0f;
     /// Lattice filter of the remesh, s in [0, 1]: the lattice-scale (Nyquist) mode of the remeshed
     /// vorticity is multiplied by 1 - s per axis, a mode of wavenumber k by 1 - s sin^4(k h / 2)
     /// (src/particles/remesh.h). 0 disables. Typical 0.5.

@@ -78,6 +78,8 @@ Status Validate(const Settings& s) {
               "remeshThreshold", s.remeshThreshold, "must be in [0, 0.1]");
     c.Require(std::isfinite(s.remeshDropFraction) && s.remeshDropFraction >= 0 && s.remeshDropFraction <= 0.1f,
               "remeshDropFraction", s.remeshDropFraction, "must be in [0, 0.1]");
+    c.Require(std::isfinite(s.remeshGrowth) && (s.remeshGrowth == 0 || (s.remeshGrowth >= 1 && s.remeshGrowth <= 8)),
+              "remeshGrowth", s.remeshGrowth, "must be 0 (off) or in [1, 8]");
     c.Require(std::isfinite(s.remeshFilter) && s.remeshFilter >= 0 && s.remeshFilter <= 1, "remeshFilter",
               s.remeshFilter, "must be in [0, 1] (0 = off)");
     c.Require(std::isfinite(s.smagorinsky) && s.smagorinsky >= 0 && s.smagorinsky <= 1, "smagorinsky", s.smagorinsky,

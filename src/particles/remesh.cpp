@@ -27,6 +27,9 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr std::int64_t kMaxSpan = std::int64_t(1) << 20;
 
 using NodeSum = RemeshScratch::NodeSum;
+// Dense key -> index tables when the lattice box has at most kDenseFactor nodes per node of the support
+// cells (at least kDenseMin, at most kDenseMax: 2 x 128 MB of int32 would be too much to clear).
+constexpr std::uint64_t kDenseMin = std::uint64_t(1) << 16, kDenseFactor = 16, kDenseMax = std::uint64_t(1) << 24;
 
 }  // namespace
 
@@ -38,34 +41,35 @@ float M4Prime(float t) {
 }
 
 RemeshReport RemeshIfDue(const Settings& set, std::uint64_t step, float dt, VelocityContext* vc,
-                         VortonSet& vortons, RemeshScratch& rs) {
+                         VortonSet& vortons, RemeshScratch& rs, std::uint64_t* budget) {
     const int k = set.remeshInterval;
     if (k <= 0 || (step + 1) % std::uint64_t(k) != 0) return {};
-    return Remesh(set, vortons, rs, float(k) * dt, vc);
+    return Remesh(set, vortons, rs, float(k) * dt, vc, budget);
 }
 
-RemeshReport Remesh(const Settings& set, VortonSet& s, RemeshScratch& rs, float sfsTime, VelocityContext* vc) {
-    RemeshReport rep;
-    const std::size_t n = s.Count();
-    rep.before = n;
-    if (n == 0) return rep;
-    const bool heat = s.Has(VortonSet::kTemperature), fuel = s.Has(VortonSet::kFuel), ages = s.HasAges();
+namespace {
 
-    // Lattice spacing: given, or the cell of one mean vorton volume.
-    double h = set.remeshSpacing;
-    if (!(h > 0)) {
-        const double sumR3 = ReduceHalving<double>(
-            0, n, 4096,
-            [&](std::size_t b, std::size_t e) {
-                double acc = 0;
-                for (std::size_t i = b; i < e; ++i) acc += double(s.radius[i]) * s.radius[i] * s.radius[i];
-                return acc;
-            },
-            [](double a, double c) { return a + c; });
-        h = Cbrt(4.0 / 3.0 * kPi * sumR3 / double(n));  // own IEEE-only cbrt: same bits on every platform
-    }
+/// The automatic lattice spacing: the cell of one mean vorton volume, cbrt(mean 4/3 pi r^3).
+double AutoSpacing(const VortonSet& s) {
+    const double sumR3 = ReduceHalving<double>(
+        0, s.Count(), 4096,
+        [&](std::size_t b, std::size_t e) {
+            double acc = 0;
+            for (std::size_t i = b; i < e; ++i) acc += double(s.radius[i]) * s.radius[i] * s.radius[i];
+            return acc;
+        },
+        [](double a, double c) { return a + c; });
+    return Cbrt(4.0 / 3.0 * kPi * sumR3 / double(s.Count()));  // own IEEE-only cbrt: same bits everywhere
+}
+
+/// The lattice of spacing h: box, support cells, nodes, M4' weights and node sums, then the
+/// lattice filter and the SFS model, into rs. False when the vortons span more than the addressable
+/// lattice.
+bool BuildLattice(const Settings& set, const VortonSet& s, RemeshScratch& rs, double h, float sfsTime,
+                  VelocityContext* vc) {
+    const std::size_t n = s.Count();
+    const bool heat = s.Has(VortonSet::kTemperature), fuel = s.Has(VortonSet::kFuel), ages = s.HasAges();
     const float hf = float(h);
-    rep.spacing = hf;
     const float invH = 1.0f / hf;
 
     // First node of each vorton's support per axis: floor(x / h) - 1 (M4' reaches 2 spacings each way).
@@ -97,26 +101,16 @@ RemeshReport Remesh(const Settings& set, VortonSet& s, RemeshScratch& rs, float 
             }
             return l;
         });
-    std::uint64_t span[3];
+    std::uint64_t* span = rs.span;
     for (int a = 0; a < 3; ++a) {
         const std::int64_t sp = box.hi[a] - box.lo[a] + 4;
-        if (sp > kMaxSpan) {
-            rep.skipped = n;
-            return rep;
-        }
+        if (sp > kMaxSpan) return false;
         span[a] = std::uint64_t(sp);
+        rs.lo[a] = box.lo[a];
+        rs.hi[a] = box.hi[a];
     }
-    auto keyOf = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
-        return (std::uint64_t(k - box.lo[2]) * span[1] + std::uint64_t(j - box.lo[1])) * span[0] +
-               std::uint64_t(i - box.lo[0]);
-    };
-    struct Node {
-        std::int64_t i, j, k;
-    };
-    auto nodeOf = [&](std::uint64_t key) {
-        return Node{std::int64_t(key % span[0]) + box.lo[0], std::int64_t((key / span[0]) % span[1]) + box.lo[1],
-                    std::int64_t(key / (span[0] * span[1])) + box.lo[2]};
-    };
+    auto keyOf = [&](std::int64_t i, std::int64_t j, std::int64_t k) { return rs.Key(i, j, k); };
+    auto nodeOf = [&](std::uint64_t key) { return rs.NodeOf(key); };
 
     // Vortons sorted by support cell (key, then id: a total order, so any sort gives the same result).
     rs.sorted.resize(n);
@@ -135,22 +129,43 @@ RemeshReport Remesh(const Settings& set, VortonSet& s, RemeshScratch& rs, float 
     rs.cellStart.push_back(std::uint32_t(n));
     const std::size_t cells = rs.cellKey.size();
 
-    // The lattice nodes any vorton reaches: each support cell's 4 x 4 x 4 nodes, sorted and unique.
-    rs.nodeKey.resize(64 * cells);
-    ParallelChunks(cells, 1024, [&](std::size_t b, std::size_t e) {
-        for (std::size_t c = b; c < e; ++c) {
-            const std::uint32_t p = rs.sorted[rs.cellStart[c]].id;
-            const std::int64_t i0 = rs.base[3 * p], j0 = rs.base[3 * p + 1], k0 = rs.base[3 * p + 2];
-            std::size_t o = 64 * c;
-            for (int dk = 0; dk < 4; ++dk)
-                for (int dj = 0; dj < 4; ++dj)
-                    for (int di = 0; di < 4; ++di) rs.nodeKey[o++] = keyOf(i0 + di, j0 + dj, k0 + dk);
+    // The lattice nodes any vorton reaches: each support cell's 4 x 4 x 4 nodes, in key order. A box of at
+    // most kDenseFactor nodes per support-cell node gets dense key -> index tables (O(1) lookups below);
+    // a larger one (a stray vorton far from the rest) sorts the keys and searches them.
+    const std::uint64_t total = span[0] * span[1] * span[2];
+    rs.dense = total <= std::max<std::uint64_t>(kDenseMin, kDenseFactor * 64 * cells) && total <= kDenseMax;
+    auto forCellNodes = [&](std::size_t c, auto&& f) {
+        const std::uint32_t p = rs.sorted[rs.cellStart[c]].id;
+        const std::int64_t i0 = rs.base[3 * p], j0 = rs.base[3 * p + 1], k0 = rs.base[3 * p + 2];
+        for (int dk = 0; dk < 4; ++dk)
+            for (int dj = 0; dj < 4; ++dj)
+                for (int di = 0; di < 4; ++di) f(keyOf(i0 + di, j0 + dj, k0 + dk));
+    };
+    if (rs.dense) {
+        rs.cellAt.assign(total, -1);
+        rs.nodeAt.assign(total, -1);
+        for (std::size_t c = 0; c < cells; ++c) {
+            rs.cellAt[rs.cellKey[c]] = std::int32_t(c);
+            forCellNodes(c, [&](std::uint64_t key) { rs.nodeAt[key] = 0; });
         }
-    });
-    tbb::parallel_sort(rs.nodeKey.begin(), rs.nodeKey.end());
-    rs.nodeKey.erase(std::unique(rs.nodeKey.begin(), rs.nodeKey.end()), rs.nodeKey.end());
+        rs.nodeKey.clear();
+        for (std::uint64_t key = 0; key < total; ++key)
+            if (rs.nodeAt[key] == 0) {
+                rs.nodeAt[key] = std::int32_t(rs.nodeKey.size());
+                rs.nodeKey.push_back(key);
+            }
+    } else {
+        rs.nodeKey.resize(64 * cells);
+        ParallelChunks(cells, 1024, [&](std::size_t b, std::size_t e) {
+            for (std::size_t c = b; c < e; ++c) {
+                std::size_t o = 64 * c;
+                forCellNodes(c, [&](std::uint64_t key) { rs.nodeKey[o++] = key; });
+            }
+        });
+        tbb::parallel_sort(rs.nodeKey.begin(), rs.nodeKey.end());
+        rs.nodeKey.erase(std::unique(rs.nodeKey.begin(), rs.nodeKey.end()), rs.nodeKey.end());
+    }
     const std::size_t m = rs.nodeKey.size();
-    rep.nodes = m;
 
     // The 4 M4' weights per axis of every vorton (node base + 0..3), and its volume.
     rs.weights.resize(13 * n);
@@ -178,11 +193,10 @@ RemeshReport Remesh(const Settings& set, VortonSet& s, RemeshScratch& rs, float 
                 for (std::int64_t cj = j - 3; cj <= j; ++cj) {
                     if (cj < box.lo[1] || cj > box.hi[1]) continue;
                     const std::int64_t ci0 = std::max(i - 3, box.lo[0]), ci1 = std::min(i, box.hi[0]);
-                    if (ci0 > ci1) continue;
-                    const auto first = std::lower_bound(rs.cellKey.begin(), rs.cellKey.end(), keyOf(ci0, cj, ck));
-                    const std::uint64_t last = keyOf(ci1, cj, ck);
-                    for (auto c = first; c != rs.cellKey.end() && *c <= last; ++c) {
-                        const std::size_t ci = std::size_t(c - rs.cellKey.begin());
+                    for (std::int64_t cx = ci0; cx <= ci1; ++cx) {
+                        const std::int64_t found = rs.CellIndex(keyOf(cx, cj, ck));
+                        if (found < 0) continue;
+                        const std::size_t ci = std::size_t(found);
                         for (std::uint32_t sl = rs.cellStart[ci]; sl < rs.cellStart[ci + 1]; ++sl) {
                             const std::uint32_t p = rs.sorted[sl].id;
                             const float* wp = &rs.weights[13 * p];
@@ -240,8 +254,8 @@ RemeshReport Remesh(const Settings& set, VortonSet& s, RemeshScratch& rs, float 
                             hit = &rs.sums[q];
                         } else if (cd >= 0 && cd < std::int64_t(span[ax])) {
                             const std::uint64_t nk = std::uint64_t(std::int64_t(key) + d * std::int64_t(stride[ax]));
-                            const auto it = std::lower_bound(rs.nodeKey.begin(), rs.nodeKey.end(), nk);
-                            if (it != rs.nodeKey.end() && *it == nk) hit = &rs.sums[std::size_t(it - rs.nodeKey.begin())];
+                            const std::int64_t o = rs.NodeIndex(nk);
+                            if (o >= 0) hit = &rs.sums[std::size_t(o)];
                         }
                         for (int comp = 0; comp < 3; ++comp) nb[comp][d + 2] = hit ? hit->a[comp] : 0.0;
                     }
@@ -272,7 +286,7 @@ RemeshReport Remesh(const Settings& set, VortonSet& s, RemeshScratch& rs, float 
             float J[9];
             for (std::size_t q = b; q < e; ++q) {
                 const std::uint64_t key = rs.nodeKey[q];
-                const Node nd = nodeOf(key);
+                const RemeshScratch::Node nd = nodeOf(key);
                 const Vec3 x{float(nd.i) * hf, float(nd.j) * hf, float(nd.k) * hf};
                 if (jac && vc->velocityGrid.Contains(x)) {
                     InterpolateJacobian(vc->velocityGrid, vc->nodeJacobian, x, J);
@@ -291,10 +305,14 @@ RemeshReport Remesh(const Settings& set, VortonSet& s, RemeshScratch& rs, float 
         });
         SubgridDiffusion(rs, span, h, double(sfsTime), double(set.smagorinsky));
     }
+    return true;
+}
 
-    // Population control: a node stays when it is outside the droppable tail of any channel.
+/// Population control: marks rs.keep (a node stays when, in some channel, it is above the threshold and
+/// outside the droppable tail) and returns the count kept.
+std::size_t MarkKept(const Settings& set, bool heat, bool fuel, RemeshScratch& rs) {
+    const std::size_t m = rs.nodeKey.size();
     rs.keep.assign(m, 0);
-    // A node stays when, in some channel, it is above the threshold and outside the droppable tail.
     auto markKept = [&](auto magnitude) {
         rs.ranked.resize(m);
         ParallelChunks(m, 4096, [&](std::size_t b, std::size_t e) {
@@ -328,8 +346,47 @@ RemeshReport Remesh(const Settings& set, VortonSet& s, RemeshScratch& rs, float 
     }
     std::size_t kept = 0;
     for (std::size_t q = 0; q < m; ++q) kept += rs.keep[q];
-    // A fixed capacity bounds the population: the weakest kept nodes (by vorticity) go first.
-    if (set.maxVortons && kept > set.maxVortons) {
+    return kept;
+}
+
+}  // namespace
+
+RemeshReport Remesh(const Settings& set, VortonSet& s, RemeshScratch& rs, float sfsTime, VelocityContext* vc,
+                    std::uint64_t* budget) {
+    RemeshReport rep;
+    const std::size_t n = s.Count();
+    rep.before = n;
+    if (n == 0) return rep;
+    const bool heat = s.Has(VortonSet::kTemperature), fuel = s.Has(VortonSet::kFuel), ages = s.HasAges();
+    // Spacing: given, or the cell of one mean vorton volume; coarsened while the growth cap is exceeded.
+    double h = set.remeshSpacing > 0 ? double(set.remeshSpacing) : AutoSpacing(s);
+    std::size_t allowed = SIZE_MAX;
+    if (set.remeshGrowth > 0 && budget) {
+        if (*budget == 0)
+            *budget = std::max<std::uint64_t>(1, std::uint64_t(std::ceil(double(set.remeshGrowth) * double(n))));
+        *budget = std::max<std::uint64_t>(*budget, n);
+        allowed = std::size_t(*budget);
+    }
+    std::size_t kept = 0;
+    for (int attempt = 0;; ++attempt) {
+        if (!BuildLattice(set, s, rs, h, sfsTime, vc)) {
+            rep.skipped = n;
+            return rep;
+        }
+        kept = MarkKept(set, heat, fuel, rs);
+        if (kept <= allowed || attempt == 2) break;
+        // 2 % beyond the estimate: the kept count falls a little slower than the cell volume grows.
+        h *= Cbrt(double(kept) / double(allowed)) * 1.02;
+        ++rep.coarsened;
+    }
+    const float hf = float(h), T0 = set.ambientTemperature;
+    rep.spacing = hf;
+    const std::size_t m = rs.nodeKey.size();
+    rep.nodes = m;
+    // A fixed capacity (or the growth cap after the last coarsening) bounds the population: the weakest
+    // kept nodes (by vorticity) go first.
+    const std::size_t cap = std::min<std::size_t>(set.maxVortons ? set.maxVortons : SIZE_MAX, allowed);
+    if (kept > cap) {
         rs.order.clear();
         for (std::size_t q = 0; q < m; ++q)
             if (rs.keep[q]) rs.order.push_back(std::uint32_t(q));
@@ -341,8 +398,8 @@ RemeshReport Remesh(const Settings& set, VortonSet& s, RemeshScratch& rs, float 
             const double ma = mag(a), mc = mag(c);
             return ma < mc || (ma == mc && a < c);
         });
-        for (std::size_t t = 0; t < kept - set.maxVortons; ++t) rs.keep[rs.order[t]] = 0;
-        kept = set.maxVortons;
+        for (std::size_t t = 0; t < kept - cap; ++t) rs.keep[rs.order[t]] = 0;
+        kept = cap;
     }
 
     // The new vortons, in lattice key order, written over the old arrays (within the reserved capacity).
@@ -359,7 +416,7 @@ RemeshReport Remesh(const Settings& set, VortonSet& s, RemeshScratch& rs, float 
         for (std::size_t t = b; t < e; ++t) {
             const std::uint32_t q = rs.index[t];
             const std::uint64_t key = rs.nodeKey[q];
-            const auto [i, j, k] = nodeOf(key);
+            const auto [i, j, k] = rs.NodeOf(key);
             const NodeSum& v = rs.sums[q];
             o.pos.set(t, {float(i) * hf, float(j) * hf, float(k) * hf});
             o.vort.set(t, {float(v.a[0] / newVol), float(v.a[1] / newVol), float(v.a[2] / newVol)});

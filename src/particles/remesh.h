@@ -14,13 +14,23 @@
 // V = h^3 and omega_n = alpha_n / h^3. Heat above ambient, fuel and flame mass are remeshed the same way
 // (conserved), the velocity (for the VortonVelocities span) and the ages as weighted means.
 //
-// Population control: in each channel the weakest nodes whose magnitudes sum to at most
-// Settings::remeshThreshold of the channel's total are dropped (sorted by magnitude, ties by lattice
-// key). A fraction of the total, not of the peak, keeps the rule independent of how peaked the flow is:
-// a threshold relative to the current peak either lets the population run away or throws the flow away
+// Population control: in each channel a node below Settings::remeshThreshold of the typical node value
+// (Sum m^2 / Sum m) is dropped unless the dropped nodes would then sum to more than remeshDropFraction of
+// the channel's total (sorted by magnitude, ties by lattice key). Fractions of the typical value and of
+// the total, not of the peak, keep the rule independent of how peaked the flow is: a threshold relative
+// to the current peak either lets the population run away or throws the flow away
 // (../shared/notes/long-runs.md).
+//
+// Growth cap (Settings::remeshGrowth = g): a remesh may leave at most B vortons, the population budget:
+// B = g N at the first remesh (N the vortons found), then raised to N whenever a remesh finds more (an
+// emitter, AddVortons) but never by a remesh itself. When the lattice would keep more than B, its spacing
+// grows by cbrt(kept / B) and the remesh is redone (at most twice; then the weakest nodes go). A flow that spreads (a mixing layer, a plume, a turbulent
+// cloud) so keeps its vorton count and cost, and loses resolution instead: the lattice, the cores and the
+// SFS filter width coarsen together, as in an LES whose grid follows a fixed budget. Moments 0-2 stay
+// conserved at every spacing; only dropping would lose circulation.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -61,6 +71,35 @@ struct RemeshScratch {
     std::vector<std::array<double, 3>> filtered;
     std::vector<float> strain;        ///< |S| per lattice node (the SFS model, remesh_sfs.h).
     VortonSet next;                   ///< The population being built.
+
+    /// The lattice box of the current remesh: node (i, j, k) has key ((k - lo_z) span_y + j - lo_y) span_x
+    /// + i - lo_x.
+    std::int64_t lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+    std::uint64_t span[3] = {1, 1, 1};
+    std::uint64_t Key(std::int64_t i, std::int64_t j, std::int64_t k) const {
+        return (std::uint64_t(k - lo[2]) * span[1] + std::uint64_t(j - lo[1])) * span[0] + std::uint64_t(i - lo[0]);
+    }
+    struct Node {
+        std::int64_t i, j, k;
+    };
+    Node NodeOf(std::uint64_t key) const {
+        return Node{std::int64_t(key % span[0]) + lo[0], std::int64_t((key / span[0]) % span[1]) + lo[1],
+                    std::int64_t(key / (span[0] * span[1])) + lo[2]};
+    }
+    /// Key -> index of the lattice node (nodeKey) or support cell (cellKey), -1 when absent: a dense
+    /// table over the box when the box is small (the common case: O(1) lookups), a binary search otherwise.
+    bool dense = false;
+    std::vector<std::int32_t> nodeAt, cellAt;
+    std::int64_t NodeIndex(std::uint64_t key) const { return Find(nodeAt, nodeKey, key); }
+    std::int64_t CellIndex(std::uint64_t key) const { return Find(cellAt, cellKey, key); }
+
+private:
+    std::int64_t Find(const std::vector<std::int32_t>& table, const std::vector<std::uint64_t>& keys,
+                      std::uint64_t key) const {
+        if (dense) return table[key];
+        const auto it = std::lower_bound(keys.begin(), keys.end(), key);
+        return it != keys.end() && *it == key ? std::int64_t(it - keys.begin()) : -1;
+    }
 };
 
 /// Result of one remesh (for tests and the demo's stats).
@@ -71,18 +110,20 @@ struct RemeshReport {
     std::size_t nodes = 0;            ///< Lattice nodes touched.
     std::size_t after = 0;            ///< Vortons after (nodes kept).
     std::size_t skipped = 0;          ///< Vortons left as they were (beyond the addressable lattice).
+    int coarsened = 0;                ///< Times the lattice was coarsened by the growth cap (remeshGrowth).
 };
 
 /// Runs the remesh when step (the index of the step being completed, from 0) calls for it: every
 /// remeshInterval steps. Returns what it did.
 /// vc (may be null): the step's velocity context, whose node Jacobian gives the SFS model its strain; dt:
 /// the step (the SFS model acts over remeshInterval steps of it).
+/// budget: the growth cap's population budget, state of the simulation (saved by the snapshot).
 RemeshReport RemeshIfDue(const Settings& settings, std::uint64_t step, float dt, VelocityContext* vc,
-                         VortonSet& vortons, RemeshScratch& scratch);
+                         VortonSet& vortons, RemeshScratch& scratch, std::uint64_t* budget);
 
-/// Runs the remesh now (tests).
+/// Runs the remesh now (tests). budget (may be null: no growth cap): as for RemeshIfDue.
 RemeshReport Remesh(const Settings& settings, VortonSet& vortons, RemeshScratch& scratch, float sfsTime = 0.0f,
-                    VelocityContext* vc = nullptr);
+                    VelocityContext* vc = nullptr, std::uint64_t* budget = nullptr);
 
 /// M4' (exposed for tests).
 float M4Prime(float t);

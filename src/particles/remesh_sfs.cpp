@@ -28,9 +28,9 @@ void SubgridDiffusion(RemeshScratch& rs, const std::uint64_t span[3], double h, 
                 for (int side = -1; side <= 1; side += 2) {
                     if ((side < 0 && coord == 0) || (side > 0 && coord + 1 >= span[ax])) continue;
                     const std::uint64_t nk = side < 0 ? key - stride[ax] : key + stride[ax];
-                    const auto it = std::lower_bound(rs.nodeKey.begin(), rs.nodeKey.end(), nk);
-                    if (it == rs.nodeKey.end() || *it != nk) continue;  // no flux to an absent node
-                    const std::size_t o = std::size_t(it - rs.nodeKey.begin());
+                    const std::int64_t found = rs.NodeIndex(nk);
+                    if (found < 0) continue;  // no flux to an absent node
+                    const std::size_t o = std::size_t(found);
                     const double k = std::min(kCap, scale * 0.5 * (double(rs.strain[q]) + double(rs.strain[o])));
                     const double* ao = rs.sums[o].a;
                     for (int c = 0; c < 3; ++c) d[c] += k * (ao[c] - aq[c]);

@@ -160,7 +160,7 @@ public:
     bool Remesh() {
         if (set.remeshInterval <= 0) return true;
         detail::PhaseTimer timer;
-        const detail::RemeshReport r = detail::RemeshIfDue(set, s.step, dt, &s.velocity, s.vortons, s.remesh);
+        const detail::RemeshReport r = detail::RemeshIfDue(set, s.step, dt, &s.velocity, s.vortons, s.remesh, &s.remeshBudget);
         s.log.times.ms[kPhaseRemesh] += timer.Lap();
         return !r.ran || Check("remesh", kCheckMotion | kCheckStrength | kCheckAges);
     }

@@ -131,6 +131,7 @@ TEST(DemoCli, EveryHelpFlagTakesEffectOrSaysWhy) {
         changesHash("--remesh-threshold", "--remesh-threshold 0.05", remeshBase, &remeshHash);
         changesHash("--remesh-drop", "--remesh-drop 0.05", remeshBase, &remeshHash);
         changesHash("--remesh-filter", "--remesh-filter 1", remeshBase, &remeshHash);
+        changesHash("--remesh-growth", "--remesh-growth 1", remeshBase, &remeshHash);
         changesHash("--smagorinsky", "--smagorinsky 0.17", remeshBase, &remeshHash);
         refused("--remesh-filter 1", "--remesh-filter 1: remeshing is off in this scene; turn it on with --remesh K");
     }

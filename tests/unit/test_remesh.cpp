@@ -139,12 +139,47 @@ TEST(Remesh, ThresholdDropsOnlyTheFaintHalo) {
     EXPECT_NEAR(Measure(v, s.ambientTemperature).m0[2], before.m0[2], 1e-2 * before.m0[2]);
 }
 
+TEST(Remesh, GrowthCapCoarsensTheLatticeAndKeepsTheMoments) {
+    // The blob spreads onto ~4x as many nodes as it has vortons (ConservesCirculation... above). With
+    // remeshGrowth = 1 the lattice must coarsen until at most as many vortons remain, and, nothing being
+    // dropped, circulation, impulse and heat stay conserved at the coarser spacing.
+    Settings s;
+    s.heat = true;
+    s.remeshThreshold = 0.0f;
+    s.remeshDropFraction = 0.0f;
+    s.remeshFilter = 0.0f;
+    s.remeshGrowth = 1.0f;
+    detail::VortonSet v;
+    Blob(v, s);
+    const Moments before = Measure(v, s.ambientTemperature);
+    detail::RemeshScratch rs;
+    std::uint64_t budget = 0;
+    const detail::RemeshReport r = detail::Remesh(s, v, rs, 0.0f, nullptr, &budget);
+    EXPECT_EQ(budget, r.before);  // g N at the first remesh
+    ASSERT_TRUE(r.ran);
+    EXPECT_GE(r.coarsened, 1);
+    EXPECT_LE(r.after, r.before);
+    // The spacing of one vorton volume (4/3 pi 0.062^3)^(1/3) = 0.1: it must have grown.
+    EXPECT_GT(r.spacing, 0.11f);
+    const Moments after = Measure(v, s.ambientTemperature);
+    // Rounding bounds as in ConservesCirculation...: moments 0 and 1 need no drop at the final spacing;
+    // a node dropped by the last-resort cap would show here.
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(after.m0[a], before.m0[a], 1e-5 * std::fabs(before.m0[2])) << a;
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(after.m1[a], before.m1[a], 1e-5 * std::fabs(before.m0[2])) << a;
+    EXPECT_NEAR(after.heat, before.heat, 1e-4 * std::fabs(before.heat));
+    // A second remesh stays within the budget, which the remesh itself never raises.
+    const detail::RemeshReport again = detail::Remesh(s, v, rs, 0.0f, nullptr, &budget);
+    EXPECT_LE(again.after, r.before);
+    EXPECT_EQ(budget, r.before);
+}
+
 // A ring with remeshing every 2 steps (and relaxation, vorton-midpoint): the state hash after 12 steps for
 // several thread counts, and a snapshot taken after step 5 (between remeshes) continued to step 12.
 std::uint64_t RingHash(int threads, int steps, int snapshotAt, std::uint64_t* restored) {
     Settings s;
     s.threads = threads;
     s.remeshInterval = 2;
+    s.remeshGrowth = 1.0f;  // the cap binds from the first remesh: the restore must bring the budget back
     s.viscosity = 0.0f;
     std::vector<VortonDesc> vortons;
     RingDesc ring;
