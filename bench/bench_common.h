@@ -13,6 +13,7 @@ struct BenchArgs {
     std::string scenes;  ///< --scenes a,b,... (empty = every built-in scene).
     std::string series;  ///< --series DIR: per-scene time series (soak).
     int threads = -1;    ///< --threads T (-1 = the subcommand's default).
+    std::string set;     ///< --set "key=value;key=value": vorton-demo setting flags on top (soak).
 };
 
 void PrintConfiguration();

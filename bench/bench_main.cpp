@@ -4,8 +4,9 @@
 //   speed-error [--quick] [--csv FILE]   every method/setting: cost against velocity error and jerk
 //   jerk [--quick] [--csv FILE]          jerk over time per method and per L (seed Figures 9, 10)
 //   perf [--quick]                        machine ratios and ms/step of the reference and scale loads
-//   soak [--steps N] [--csv FILE] [--scenes a,b] [--series DIR] [--threads T]
-//                                         every built-in scene for N steps (18000): issue 14's checks
+//   soak [--steps N] [--csv FILE] [--scenes a,b] [--series DIR] [--threads T] [--set "k=v;k=v"]
+//                                         every built-in scene for N steps (18000): issue 14's checks;
+//                                         --set: vorton-demo setting flags on top of the defaults
 //   trajectory [--quick] [--csv FILE] [--threads T]
 //                                         ring speed / energy drift / leapfrog period error against cost
 #include <cerrno>
@@ -42,6 +43,7 @@ int main(int argc, char** argv) {
         else if (!std::strcmp(argv[i], "--csv") && hasValue) a.csv = argv[++i];
         else if (!std::strcmp(argv[i], "--scenes") && hasValue) a.scenes = argv[++i];
         else if (!std::strcmp(argv[i], "--series") && hasValue) a.series = argv[++i];
+        else if (!std::strcmp(argv[i], "--set") && hasValue) a.set = argv[++i];
         else if (!std::strcmp(argv[i], "--steps") && hasValue) {
             if (!ParsePositive("--steps", argv[++i], &a.steps)) return 2;
         } else if (!std::strcmp(argv[i], "--threads") && hasValue) {

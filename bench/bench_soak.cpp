@@ -32,6 +32,7 @@ int RunSoakBench(const BenchArgs& a) {
     run.steps = a.steps > 0 ? a.steps : 18000;
     run.threads = a.threads > 0 ? a.threads : 1;
     run.seriesEvery = a.series.empty() ? 0 : std::max(1, run.steps / 2000);
+    run.settings = a.set;
     if (!a.series.empty()) {
         std::error_code ec;
         std::filesystem::create_directories(a.series, ec);
@@ -49,8 +50,8 @@ int RunSoakBench(const BenchArgs& a) {
         }
         csv << SoakCsvHeader() << "\n";
     }
-    std::printf("# soak: %d steps per scene, %d thread(s), demo defaults (adaptive sub-stepping)\n%s\n",
-                run.steps, run.threads, SoakCsvHeader());
+    std::printf("# soak: %d steps per scene, %d thread(s), demo defaults (adaptive sub-stepping)%s%s\n%s\n",
+                run.steps, run.threads, a.set.empty() ? "" : ", --set ", a.set.c_str(), SoakCsvHeader());
     std::fflush(stdout);
     std::vector<std::string> summary;
     for (const std::string& name : scenes) {

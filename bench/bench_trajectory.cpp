@@ -71,13 +71,7 @@ Status Configure(const Row& row, io::Scene* scene) {
     Status st = PrepareTrajectoryScene(row.scene, 1, scene);
     if (!st.ok()) return st;
     if (!(st = ApplySetting("velocity", row.method, scene)).ok()) return st;
-    std::stringstream in(row.params);
-    for (std::string kv; std::getline(in, kv, ';');) {
-        const std::size_t eq = kv.find('=');
-        if (eq == std::string::npos)
-            return Status::Invalid("trajectory sweep: " + kv + ": expected key=value");
-        if (!(st = ApplySetting(kv.substr(0, eq), kv.substr(eq + 1), scene)).ok()) return st;
-    }
+    if (!(st = ApplySettings(row.params, scene)).ok()) return st;
     return Validate(scene->settings);
 }
 

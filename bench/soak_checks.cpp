@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <sstream>
 
 #include "cli.h"  // demo::ApplyOptions: the demo's defaults beyond the scene file
 
@@ -31,6 +32,18 @@ Status ApplySetting(const std::string& key, const std::string& value, io::Scene*
     if (!f || !f->value)
         return Status::Invalid(key + "=" + value + ": not a vorton-demo setting flag with a value");
     return f->apply("--" + key, value, scene);
+}
+
+Status ApplySettings(const std::string& list, io::Scene* scene) {
+    std::stringstream in(list);
+    for (std::string kv; std::getline(in, kv, ';');) {
+        if (kv.empty()) continue;
+        const std::size_t eq = kv.find('=');
+        if (eq == std::string::npos) return Status::Invalid(kv + ": expected key=value");
+        const Status st = ApplySetting(kv.substr(0, eq), kv.substr(eq + 1), scene);
+        if (!st.ok()) return st;
+    }
+    return Status::Ok();
 }
 
 namespace {
@@ -70,6 +83,8 @@ SoakResult RunSoak(const std::string& name, const SoakRun& run,
     r.stepsRequested = run.steps;
     io::Scene scene;
     Status st = PrepareDemoScene(name, run.threads, &scene);
+    if (st.ok()) st = ApplySettings(run.settings, &scene);
+    if (st.ok()) st = Validate(scene.settings);
     std::unique_ptr<Simulation> sim;
     if (st.ok()) sim = io::CreateSimulation(scene, run.vortons, run.tracers, &st);
     if (!sim) {

@@ -58,6 +58,7 @@ struct SoakRun {
     long vortons = -1, tracers = -1;
     int threads = 1;
     int seriesEvery = 0;  ///< > 0: call the sample callback every K steps (and at step 1).
+    std::string settings;  ///< "key=value;..." vorton-demo setting flags on top of the defaults.
 };
 
 /// "NonFinite(432)": the status code's name and the step (1-based) at which it happened.
@@ -72,6 +73,9 @@ Status PrepareDemoScene(const std::string& name, int threads, io::Scene* scene);
 /// Sets one vorton-demo setting flag (its name without dashes, e.g. velocity, integrator, mollify, theta)
 /// on the scene, as `vorton-demo --KEY VALUE` would; the error names the flag and the value.
 Status ApplySetting(const std::string& key, const std::string& value, io::Scene* scene);
+
+/// Applies "key=value;key=value" (ApplySetting per pair; empty = nothing); the error names the pair.
+Status ApplySettings(const std::string& list, io::Scene* scene);
 
 /// Runs the scene; stops at the first failed step. `onSample` (may be empty) receives the series.
 SoakResult RunSoak(const std::string& name, const SoakRun& run,
