@@ -29,8 +29,9 @@ Status PrepareDemoScene(const std::string& name, int threads, io::Scene* scene) 
 
 Status ApplySetting(const std::string& key, const std::string& value, io::Scene* scene) {
     const demo::SettingFlag* f = demo::FindSettingFlag(key);
-    if (!f || !f->value)
-        return Status::Invalid(key + "=" + value + ": not a vorton-demo setting flag with a value");
+    if (!f) return Status::Invalid(key + "=" + value + ": not a vorton-demo setting flag");
+    // A switch (--heat, --long-run) takes no value: "key" or "key=" sets it.
+    if (!f->value && !value.empty()) return Status::Invalid(key + "=" + value + ": a switch takes no value");
     return f->apply("--" + key, value, scene);
 }
 
@@ -39,8 +40,8 @@ Status ApplySettings(const std::string& list, io::Scene* scene) {
     for (std::string kv; std::getline(in, kv, ';');) {
         if (kv.empty()) continue;
         const std::size_t eq = kv.find('=');
-        if (eq == std::string::npos) return Status::Invalid(kv + ": expected key=value");
-        const Status st = ApplySetting(kv.substr(0, eq), kv.substr(eq + 1), scene);
+        const Status st = eq == std::string::npos ? ApplySetting(kv, "", scene)
+                                                  : ApplySetting(kv.substr(0, eq), kv.substr(eq + 1), scene);
         if (!st.ok()) return st;
     }
     return Status::Ok();

@@ -74,7 +74,7 @@ Status PrepareDemoScene(const std::string& name, int threads, io::Scene* scene);
 /// on the scene, as `vorton-demo --KEY VALUE` would; the error names the flag and the value.
 Status ApplySetting(const std::string& key, const std::string& value, io::Scene* scene);
 
-/// Applies "key=value;key=value" (ApplySetting per pair; empty = nothing); the error names the pair.
+/// Applies "key=value;key;..." (ApplySetting per item, a switch without a value); the error names it.
 Status ApplySettings(const std::string& list, io::Scene* scene);
 
 /// Runs the scene; stops at the first failed step. `onSample` (may be empty) receives the series.

@@ -104,6 +104,14 @@ const std::vector<SettingFlag>& SettingFlags() {
          [](Str f, Str v, S* s) { return ParseEnum(f, v, &s->settings.poissonBoundary); }, NeedsPoisson, true},
         {"regrid", "none|pic", "particle-in-cell regrid of the sources (direct-grid, tree-grid)",
          [](Str f, Str v, S* s) { return ParseEnum(f, v, &s->settings.regrid); }, NeedsGridSources, true},
+        {"long-run", nullptr,
+         "long-run configuration (vorton-midpoint, remesh 5, growth 2, relaxation 0.3, smagorinsky 0.17); "
+         "applied before the other flags, which override it",
+         [](Str, Str, S* s) {
+             UseLongRunDevices(&s->settings);
+             return Status{};
+         },
+         nullptr, false},
         {"integrator", "euler|midpoint|vorton-midpoint", "advection: first or second order (vorton-midpoint: vortons only)",
          [](Str f, Str v, S* s) { return ParseEnum(f, v, &s->settings.integrator); }, nullptr, true},
         {"remesh", "K", "remesh the vortons onto the M4' lattice every K steps, 0 = off",
@@ -171,10 +179,14 @@ Status ApplyOverride(const std::string& key, const std::string& value, io::Scene
 Status ApplyOptions(const Options& o, io::Scene* scene, bool checkEffect) {
     // The demo sub-steps adaptively unless told not to (the library default is off; --substeps).
     scene->settings.adaptiveSubsteps = true;
-    for (const auto& [flag, value] : o.settings) {
-        Status st = flag->apply("--" + std::string(flag->key), value, scene);
-        if (!st.ok()) return st;
-    }
+    // --long-run is a preset: it goes first, wherever it stands, so that the other flags override it.
+    auto isPreset = [](const SettingFlag* f) { return std::string(f->key) == "long-run"; };
+    for (int pass = 0; pass < 2; ++pass)
+        for (const auto& [flag, value] : o.settings) {
+            if (isPreset(flag) != (pass == 0)) continue;
+            Status st = flag->apply("--" + std::string(flag->key), value, scene);
+            if (!st.ok()) return st;
+        }
     Status st = Validate(scene->settings);
     if (!st.ok() || !checkEffect) return st;
     for (const auto& [flag, value] : o.settings)

@@ -137,6 +137,8 @@ void ParseSimulation(const json& j, Scene* scene) {
     if (o.Get("dt") && !(scene->dt > 0)) Fail("$.simulation.dt", "must be > 0");
     scene->steps = int(o.Int("steps", scene->steps, 0, 100000000));
     s.velocityMethod = o.Enum("velocity", s.velocityMethod);
+    // The long-run preset (vorton::UseLongRunDevices) first: the keys below override it.
+    if (o.Bool("long_run", false)) UseLongRunDevices(&s);
     if (const json* m = o.Get("mollify")) {
         if (m->is_string() && m->get<std::string>() == "off")
             s.mollify = 0.0f;

@@ -120,9 +120,10 @@ struct Settings {
     /// sum to at most this fraction of the channel's total are dropped too (a halo of many faint nodes
     /// that each pass the threshold). In [0, 0.1]. Typical 1e-2.
     float remeshDropFraction = 1e-2f;
-    /// Growth cap of the remesh: a remesh may leave at most remeshGrowth times the vortons it found; beyond
-    /// it the lattice coarsens (spacing x cbrt(kept / allowed)) so that a spreading flow keeps its cost and
-    /// loses resolution instead (src/particles/remesh.h). 0 disables; else in [1, 8]. Typical 1.1.
+    /// Growth cap of the remesh: the vortons a remesh leaves are capped by a budget of remeshGrowth times
+    /// the vortons the first remesh found (raised when emitters or AddVortons bring more, never by a remesh);
+    /// beyond it the lattice coarsens (spacing x cbrt(kept / budget)), so a spreading flow keeps its cost
+    /// and loses resolution instead (src/particles/remesh.h). 0 disables; else in [1, 8]. Typical 2.
     float remeshGrowth = 0.0f;
     /// Lattice filter of the remesh, s in [0, 1]: the lattice-scale (Nyquist) mode of the remeshed
     /// vorticity is multiplied by 1 - s per axis, a mode of wavenumber k by 1 - s sin^4(k h / 2)
@@ -165,6 +166,15 @@ struct Settings {
 
 /// Checks every field; returns InvalidArgument naming the first bad field and its value.
 Status Validate(const Settings& settings);
+
+/// Turns on the long-run configuration (docs/robustness.md, "Long runs"): integrator VortonMidpoint,
+/// remeshInterval 5 with remeshGrowth 2, relaxation 0.3 and smagorinsky 0.17; other fields unchanged.
+/// With it every built-in scene runs 3000 steps (100 s at 1/30 s) without a non-finite value and within
+/// the soak bounds but one (docs/robustness.md); it is dissipative (a ring keeps ~20 % of its energy over
+/// 100 s). Not the default yet: the reference configuration stays the default until the ring's speed and
+/// the remaining scenes meet issue 14's targets with it. The relaxation needs node velocities: direct-vortons
+/// runs without it.
+void UseLongRunDevices(Settings* settings);
 
 /// Names used by the CLI and scene files; Parse* return false for an unknown name.
 const char* ToString(VelocityMethod m);

@@ -57,6 +57,14 @@ const char* const kRegrids[] = {"none", "pic"};
 
 }  // namespace
 
+void UseLongRunDevices(Settings* s) {
+    s->integrator = Integrator::VortonMidpoint;
+    s->remeshInterval = 5;
+    s->remeshGrowth = 2.0f;
+    s->smagorinsky = 0.17f;
+    s->relaxation = 0.3f;  // skipped by direct-vortons, which has no node field (Settings::relaxation)
+}
+
 Status Validate(const Settings& s) {
     Checker c;
     c.Require(int(s.velocityMethod) >= 0 && int(s.velocityMethod) < 5, "velocityMethod", int(s.velocityMethod), "unknown method");

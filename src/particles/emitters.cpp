@@ -270,6 +270,18 @@ void EmitVortons(const Settings& set, VortonSet& vs, const EmitterState& em, std
 
 }  // namespace
 
+double NaturalPopulation(const EmitterList& emitters, double time) {
+    double n = 0.0;
+    const double t = std::max(0.0, time);
+    for (const EmitterState& e : emitters.items) {
+        if (e.desc.type != EmitterType::Vorton) continue;
+        const double duty = e.desc.period > 0.0f ? double(e.desc.duty) : 1.0;
+        const double alive = e.desc.maxAge > 0.0f ? std::min(double(e.desc.maxAge), t) : t;
+        n += double(e.desc.rate) * duty * alive;
+    }
+    return n;
+}
+
 void EmitAndKill(const Settings& settings, std::uint64_t step, double time, EmitterList& emitters,
                  VortonSet& vortons, TracerSet& tracers, float dt, bool* capacityReached) {
     if (!vortons.HasAges()) return;  // no emitter was ever added: nothing ages, nothing dies

@@ -34,4 +34,9 @@ struct EmitterList {
 void EmitAndKill(const Settings& settings, std::uint64_t step, double time, EmitterList& emitters,
                  VortonSet& vortons, TracerSet& tracers, float dt, bool* capacityReached);
 
+/// The vortons the vorton emitters keep alive at time t (s since the start), without remeshing:
+/// Sum rate x duty x min(maxAge, t) (t alone for maxAge 0, immortal vortons). The remesh's growth cap
+/// budgets for them (particles/remesh.h).
+double NaturalPopulation(const EmitterList& emitters, double time);
+
 }  // namespace vorton::detail

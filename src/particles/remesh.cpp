@@ -41,10 +41,11 @@ float M4Prime(float t) {
 }
 
 RemeshReport RemeshIfDue(const Settings& set, std::uint64_t step, float dt, VelocityContext* vc,
-                         VortonSet& vortons, RemeshScratch& rs, std::uint64_t* budget) {
+                         VortonSet& vortons, RemeshScratch& rs, RemeshState* state, double emitted,
+                         const SolidTest* solid) {
     const int k = set.remeshInterval;
     if (k <= 0 || (step + 1) % std::uint64_t(k) != 0) return {};
-    return Remesh(set, vortons, rs, float(k) * dt, vc, budget);
+    return Remesh(set, vortons, rs, float(k) * dt, vc, state, emitted, solid);
 }
 
 namespace {
@@ -303,14 +304,15 @@ bool BuildLattice(const Settings& set, const VortonSet& s, RemeshScratch& rs, do
                 }
             }
         });
-        SubgridDiffusion(rs, span, h, double(sfsTime), double(set.smagorinsky));
+        SubgridDiffusion(rs, span, h, double(sfsTime), double(set.smagorinsky), heat || fuel);
     }
     return true;
 }
 
 /// Population control: marks rs.keep (a node stays when, in some channel, it is above the threshold and
 /// outside the droppable tail) and returns the count kept.
-std::size_t MarkKept(const Settings& set, bool heat, bool fuel, RemeshScratch& rs) {
+std::size_t MarkKept(const Settings& set, bool heat, bool fuel, float hf, const SolidTest* solid, RemeshScratch& rs,
+                     std::size_t* inside) {
     const std::size_t m = rs.nodeKey.size();
     rs.keep.assign(m, 0);
     auto markKept = [&](auto magnitude) {
@@ -344,6 +346,17 @@ std::size_t MarkKept(const Settings& set, bool heat, bool fuel, RemeshScratch& r
         markKept([](const NodeSum& v) { return std::fabs(v.fuel); });
         markKept([](const NodeSum& v) { return std::fabs(v.flame); });
     }
+    // Nodes inside a body are dropped (RemeshIfDue, `solid`); a pure test of the node position: no order.
+    *inside = 0;
+    if (solid && *solid)
+        for (std::size_t q = 0; q < m; ++q) {
+            if (!rs.keep[q]) continue;
+            const RemeshScratch::Node nd = rs.NodeOf(rs.nodeKey[q]);
+            if ((*solid)(Vec3{float(nd.i) * hf, float(nd.j) * hf, float(nd.k) * hf})) {
+                rs.keep[q] = 0;
+                ++*inside;
+            }
+        }
     std::size_t kept = 0;
     for (std::size_t q = 0; q < m; ++q) kept += rs.keep[q];
     return kept;
@@ -352,7 +365,7 @@ std::size_t MarkKept(const Settings& set, bool heat, bool fuel, RemeshScratch& r
 }  // namespace
 
 RemeshReport Remesh(const Settings& set, VortonSet& s, RemeshScratch& rs, float sfsTime, VelocityContext* vc,
-                    std::uint64_t* budget) {
+                    RemeshState* state, double emitted, const SolidTest* solid) {
     RemeshReport rep;
     const std::size_t n = s.Count();
     rep.before = n;
@@ -361,11 +374,12 @@ RemeshReport Remesh(const Settings& set, VortonSet& s, RemeshScratch& rs, float 
     // Spacing: given, or the cell of one mean vorton volume; coarsened while the growth cap is exceeded.
     double h = set.remeshSpacing > 0 ? double(set.remeshSpacing) : AutoSpacing(s);
     std::size_t allowed = SIZE_MAX;
-    if (set.remeshGrowth > 0 && budget) {
-        if (*budget == 0)
-            *budget = std::max<std::uint64_t>(1, std::uint64_t(std::ceil(double(set.remeshGrowth) * double(n))));
-        *budget = std::max<std::uint64_t>(*budget, n);
-        allowed = std::size_t(*budget);
+    const bool capped = set.remeshGrowth > 0 && state;
+    if (capped) {
+        const double g = set.remeshGrowth;
+        if (state->budget == 0) state->budget = std::max<std::uint64_t>(1, std::uint64_t(std::ceil(g * double(n))));
+        allowed = std::size_t(std::min(4e18, double(state->budget) + std::ceil(g * std::max(0.0, emitted))));
+        h = std::max(h, state->spacing);
     }
     std::size_t kept = 0;
     for (int attempt = 0;; ++attempt) {
@@ -373,12 +387,13 @@ RemeshReport Remesh(const Settings& set, VortonSet& s, RemeshScratch& rs, float 
             rep.skipped = n;
             return rep;
         }
-        kept = MarkKept(set, heat, fuel, rs);
+        kept = MarkKept(set, heat, fuel, float(h), solid, rs, &rep.solid);
         if (kept <= allowed || attempt == 2) break;
         // 2 % beyond the estimate: the kept count falls a little slower than the cell volume grows.
         h *= Cbrt(double(kept) / double(allowed)) * 1.02;
         ++rep.coarsened;
     }
+    if (capped && rep.coarsened > 0) state->spacing = h;
     const float hf = float(h), T0 = set.ambientTemperature;
     rep.spacing = hf;
     const std::size_t m = rs.nodeKey.size();

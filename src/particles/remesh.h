@@ -21,10 +21,12 @@
 // to the current peak either lets the population run away or throws the flow away
 // (../shared/notes/long-runs.md).
 //
-// Growth cap (Settings::remeshGrowth = g): a remesh may leave at most B vortons, the population budget:
-// B = g N at the first remesh (N the vortons found), then raised to N whenever a remesh finds more (an
-// emitter, AddVortons) but never by a remesh itself. When the lattice would keep more than B, its spacing
-// grows by cbrt(kept / B) and the remesh is redone (at most twice; then the weakest nodes go). A flow that spreads (a mixing layer, a plume, a turbulent
+// Growth cap (Settings::remeshGrowth = g): a remesh may leave at most B + g E vortons: B = g N at the first
+// remesh (N the vortons found), raised by g n when AddVortons adds n; E = Sum over vorton emitters of
+// rate x duty x min(maxAge, t) (t the simulated time; t alone for immortal vortons), the population the
+// emitters would keep alive without remeshing. Never raised by a remesh itself. When the lattice would keep
+// more, its spacing grows by cbrt(kept / allowed) and the remesh is redone (at most twice; then the
+// weakest nodes go); the coarser spacing is kept as a floor for later remeshes (RemeshState::spacing). A flow that spreads (a mixing layer, a plume, a turbulent
 // cloud) so keeps its vorton count and cost, and loses resolution instead: the lattice, the cores and the
 // SFS filter width coarsen together, as in an LES whose grid follows a fixed budget. Moments 0-2 stay
 // conserved at every spacing; only dropping would lose circulation.
@@ -33,6 +35,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "core/particle_sets.h"
@@ -68,7 +71,7 @@ struct RemeshScratch {
     std::vector<Ranked> ranked;
     std::vector<NodeSum> sums;
     std::vector<std::uint8_t> keep;
-    std::vector<std::array<double, 3>> filtered;
+    std::vector<std::array<double, 3>> filtered, filteredScalars;
     std::vector<float> strain;        ///< |S| per lattice node (the SFS model, remesh_sfs.h).
     VortonSet next;                   ///< The population being built.
 
@@ -102,6 +105,15 @@ private:
     }
 };
 
+/// State of the growth cap (Settings::remeshGrowth), part of the simulation's state (saved by the snapshot).
+struct RemeshState {
+    /// g times the vortons of the first remesh, plus g times those AddVortons brought since; 0 = not yet set.
+    std::uint64_t budget = 0;
+    /// The spacing the cap coarsened the lattice to (0 = never): later remeshes use at least this spacing,
+    /// so a coarsened lattice stays coarse while an emitter adds small vortons (no refine-coarsen cycle).
+    double spacing = 0.0;
+};
+
 /// Result of one remesh (for tests and the demo's stats).
 struct RemeshReport {
     bool ran = false;
@@ -110,6 +122,7 @@ struct RemeshReport {
     std::size_t nodes = 0;            ///< Lattice nodes touched.
     std::size_t after = 0;            ///< Vortons after (nodes kept).
     std::size_t skipped = 0;          ///< Vortons left as they were (beyond the addressable lattice).
+    std::size_t solid = 0;            ///< Lattice nodes dropped because they lie inside a body.
     int coarsened = 0;                ///< Times the lattice was coarsened by the growth cap (remeshGrowth).
 };
 
@@ -117,13 +130,19 @@ struct RemeshReport {
 /// remeshInterval steps. Returns what it did.
 /// vc (may be null): the step's velocity context, whose node Jacobian gives the SFS model its strain; dt:
 /// the step (the SFS model acts over remeshInterval steps of it).
-/// budget: the growth cap's population budget, state of the simulation (saved by the snapshot).
+/// state: the growth cap's state (may be null: no cap); emitted: E above, the emitters' natural population.
+/// solid (may be null): true for a point inside a rigid body; no new vorton is placed there (a lattice node
+/// inside a body is dropped with its strength: the body stage would otherwise push a layer of them out
+/// through the surface every remesh, and its impulse with them).
+using SolidTest = std::function<bool(const Vec3&)>;
 RemeshReport RemeshIfDue(const Settings& settings, std::uint64_t step, float dt, VelocityContext* vc,
-                         VortonSet& vortons, RemeshScratch& scratch, std::uint64_t* budget);
+                         VortonSet& vortons, RemeshScratch& scratch, RemeshState* state, double emitted,
+                         const SolidTest* solid = nullptr);
 
-/// Runs the remesh now (tests). budget (may be null: no growth cap): as for RemeshIfDue.
+/// Runs the remesh now (tests). state (may be null: no growth cap), emitted, solid: as for RemeshIfDue.
 RemeshReport Remesh(const Settings& settings, VortonSet& vortons, RemeshScratch& scratch, float sfsTime = 0.0f,
-                    VelocityContext* vc = nullptr, std::uint64_t* budget = nullptr);
+                    VelocityContext* vc = nullptr, RemeshState* state = nullptr, double emitted = 0.0,
+                    const SolidTest* solid = nullptr);
 
 /// M4' (exposed for tests).
 float M4Prime(float t);

@@ -108,6 +108,9 @@ Status Simulation::AddVortons(const VortonDesc* v, std::size_t count) {
     }
     // The velocities are unknown until the next evaluation: all zero (as AddVortons always did).
     vs.vel.assign(vs.Count(), 0.0f);
+    // Once set, the remesh's growth budget grows with what the host adds (particles/remesh.h).
+    if (s.remeshState.budget > 0 && s.settings.remeshGrowth > 0)
+        s.remeshState.budget += std::uint64_t(std::ceil(double(s.settings.remeshGrowth) * double(count)));
     return {};
 }
 

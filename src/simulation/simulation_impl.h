@@ -46,9 +46,8 @@ struct Simulation::Impl {
 
     std::uint64_t step = 0;
     double time = 0.0;
-    /// Population budget of the remesh's growth cap (Settings::remeshGrowth, particles/remesh.h); 0 until
-    /// the first remesh sets it.
-    std::uint64_t remeshBudget = 0;
+    /// State of the remesh's growth cap (Settings::remeshGrowth, particles/remesh.h).
+    detail::RemeshState remeshState;
     /// Status of the step that left the state unusable (NonFinite values, or CapacityReached: out of memory
     /// mid-step); Ok while the state is sound. Step refuses to run until RestoreSnapshot replaces the state.
     /// Every field that influences future steps must also be saved by the snapshot (src/simulation/snapshot.cpp).

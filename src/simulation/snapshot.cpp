@@ -128,7 +128,7 @@ std::string ChannelNames(const Set& set) {
 std::string LayoutDescription(const Settings& s) {
     std::string d = "vorton-snapshot|2|settings";
     for (const Field& f : SettingsFields(s)) d += ":" + f.name;
-    d += "|clock:step,time|remesh:budget|ages:has|vortons:" + ChannelNames(detail::VortonSet{}) + "|jerk:count,mean,rms,valid" +
+    d += "|clock:step,time|remesh:budget,spacing|ages:has|vortons:" + ChannelNames(detail::VortonSet{}) + "|jerk:count,mean,rms,valid" +
          "|tracers:" + ChannelNames(detail::TracerSet{}) + "|emitters:next,id,desc25,carry,emitted" +
          "|bodies:next,volume,id,desc20,impulse8,heatTotal|velocity:coreLength";
     return d;
@@ -158,7 +158,8 @@ template <class Io, class S>
 void StateFields(Io& io, S& s) {
     io.U64(s.step);
     io.D(s.time);
-    io.U64(s.remeshBudget);
+    io.U64(s.remeshState.budget);
+    io.D(s.remeshState.spacing);
     // The particles: presence of the age channels (the others follow the settings), every saved channel.
     if constexpr (Io::kReading) {
         bool ages = false;
@@ -406,7 +407,7 @@ Status Simulation::RestoreSnapshot(const std::uint8_t* data, std::size_t size) {
     ForEachArray(s, t, [](auto& d, const auto& src) { CopyInto(d, src); });
     s.step = t.step;
     s.time = t.time;
-    s.remeshBudget = t.remeshBudget;
+    s.remeshState = t.remeshState;
     s.jerk = t.jerk;
     s.emitters.nextId = t.emitters.nextId;
     s.nextBodyId = t.nextBodyId;

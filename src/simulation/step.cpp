@@ -12,6 +12,7 @@
 #include <oneapi/tbb/parallel_invoke.h>
 
 #include "bodies/bodies.h"
+#include "bodies/body_geometry.h"
 #include "core/finite.h"
 #include "core/fp_env.h"
 #include "core/timer.h"
@@ -160,7 +161,17 @@ public:
     bool Remesh() {
         if (set.remeshInterval <= 0) return true;
         detail::PhaseTimer timer;
-        const detail::RemeshReport r = detail::RemeshIfDue(set, s.step, dt, &s.velocity, s.vortons, s.remesh, &s.remeshBudget);
+        // No new vorton inside a body (the bodies' shapes at the end of the step).
+        const detail::SolidTest solid = [&](const Vec3& x) {
+            for (const BodyInfo& b : s.bodies)
+                if (Length(x - b.desc.position) <= detail::BoundingRadius(b.desc) &&
+                    detail::QuerySurface(b.desc, x).distance < 0.0f)
+                    return true;
+            return false;
+        };
+        const detail::RemeshReport r =
+            detail::RemeshIfDue(set, s.step, dt, &s.velocity, s.vortons, s.remesh, &s.remeshState,
+                                detail::NaturalPopulation(s.emitters, s.time + dt), s.bodies.empty() ? nullptr : &solid);
         s.log.times.ms[kPhaseRemesh] += timer.Lap();
         return !r.ran || Check("remesh", kCheckMotion | kCheckStrength | kCheckAges);
     }

@@ -121,6 +121,7 @@ TEST(DemoCli, EveryHelpFlagTakesEffectOrSaysWhy) {
     refused("--poisson-bc tight", "--poisson-bc tight: velocity is tree-grid; only poisson");
     changesHash("--regrid", "--regrid pic");
     refused("--regrid pic --velocity tree-vortons", "--regrid pic: velocity is tree-vortons");
+    changesHash("--long-run", "--long-run");  // the preset (vorton::UseLongRunDevices)
     changesHash("--integrator", "--integrator midpoint");
     changesHash("--integrator", "--integrator vorton-midpoint");
     changesHash("--remesh", "--remesh 1");

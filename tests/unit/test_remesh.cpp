@@ -153,9 +153,10 @@ TEST(Remesh, GrowthCapCoarsensTheLatticeAndKeepsTheMoments) {
     Blob(v, s);
     const Moments before = Measure(v, s.ambientTemperature);
     detail::RemeshScratch rs;
-    std::uint64_t budget = 0;
-    const detail::RemeshReport r = detail::Remesh(s, v, rs, 0.0f, nullptr, &budget);
-    EXPECT_EQ(budget, r.before);  // g N at the first remesh
+    detail::RemeshState state;
+    const detail::RemeshReport r = detail::Remesh(s, v, rs, 0.0f, nullptr, &state);
+    EXPECT_EQ(state.budget, r.before);  // g N at the first remesh
+    EXPECT_EQ(float(state.spacing), r.spacing);  // the coarser spacing is kept (r.spacing: float)
     ASSERT_TRUE(r.ran);
     EXPECT_GE(r.coarsened, 1);
     EXPECT_LE(r.after, r.before);
@@ -168,9 +169,17 @@ TEST(Remesh, GrowthCapCoarsensTheLatticeAndKeepsTheMoments) {
     for (int a = 0; a < 3; ++a) EXPECT_NEAR(after.m1[a], before.m1[a], 1e-5 * std::fabs(before.m0[2])) << a;
     EXPECT_NEAR(after.heat, before.heat, 1e-4 * std::fabs(before.heat));
     // A second remesh stays within the budget, which the remesh itself never raises.
-    const detail::RemeshReport again = detail::Remesh(s, v, rs, 0.0f, nullptr, &budget);
+    const detail::RemeshReport again = detail::Remesh(s, v, rs, 0.0f, nullptr, &state);
     EXPECT_LE(again.after, r.before);
-    EXPECT_EQ(budget, r.before);
+    EXPECT_EQ(state.budget, r.before);
+    EXPECT_GE(again.spacing, r.spacing);
+    // An emitter's natural population E raises the allowance by g E: 1000 more allowed, none coarsening.
+    detail::VortonSet w;
+    Blob(w, s);
+    detail::RemeshState fresh;
+    const detail::RemeshReport e = detail::Remesh(s, w, rs, 0.0f, nullptr, &fresh, 1000.0);
+    EXPECT_EQ(e.coarsened, 0);
+    EXPECT_GT(e.after, e.before);
 }
 
 // A ring with remeshing every 2 steps (and relaxation, vorton-midpoint): the state hash after 12 steps for

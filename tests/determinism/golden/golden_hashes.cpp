@@ -41,8 +41,8 @@ struct Case {
 
 // Options: "-" or a comma list of integrator=NAME, substeps (adaptive sub-stepping on), restore=K (save a
 // snapshot after step K, restore it into a new simulation, run the rest there; the uninterrupted run must
-// give the same hash), longrun (the long-run configuration of docs/robustness.md: vorton-midpoint, remesh
-// every 5 steps, relaxation 0.3, Smagorinsky 0.17).
+// give the same hash), longrun (the long-run configuration of docs/robustness.md, vorton::UseLongRunDevices:
+// vorton-midpoint, remesh every 5 steps with growth cap 2, relaxation 0.3, Smagorinsky 0.17).
 struct Options {
     Integrator integrator = Integrator::Euler;
     bool longRun = false;
@@ -116,12 +116,7 @@ std::string RunCase(const Case& c, int threads, const std::string& where) {
     if (!Parse(c.method, &scene.settings.velocityMethod))
         return Error(where + ": unknown method '" + c.method + "'");
     scene.settings.integrator = o.integrator;
-    if (o.longRun) {
-        scene.settings.integrator = Integrator::VortonMidpoint;
-        scene.settings.remeshInterval = 5;
-        scene.settings.relaxation = 0.3f;
-        scene.settings.smagorinsky = 0.17f;
-    }
+    if (o.longRun) UseLongRunDevices(&scene.settings);
     scene.settings.adaptiveSubsteps = scene.settings.adaptiveSubsteps || o.substeps;
     scene.settings.threads = threads;
     auto make = [&]() {
