@@ -27,10 +27,11 @@ struct PsePartition {
     std::vector<std::uint32_t> count;   ///< Radix histogram.
     std::vector<std::uint64_t> cellKey;     ///< Occupied cells, ascending key.
     std::vector<std::uint32_t> cellStart;   ///< Slots of cell c: [cellStart[c], cellStart[c+1]).
+    std::vector<std::uint32_t> rowRun;      ///< Per cell, the slots [b, e) of its 9 neighbour rows (18 values).
     // Sorted snapshot (structure of arrays) read by the exchange; the result is written to the vortons.
     std::vector<float> x, y, z, vol;
     std::vector<float> f[3];
-    std::vector<float> delta[3];        ///< Exchange result per sorted slot.
+    std::vector<float> delta[3];        ///< Exchange sum per sorted slot (before the coefficient).
 };
 
 struct PhysicsScratch {

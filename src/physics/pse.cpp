@@ -81,7 +81,32 @@ inline __attribute__((always_inline)) void PseBody(const float* __restrict sx, c
         for (int k = 0; k < kLanes; ++k) a[c][k] = acc[c][k];
     if constexpr (S)
         for (int k = 0; k < kLanes; ++k) ws[k] = acc[C][k];
-    for (std::size_t j = b; j < e; ++j) {
+    // Two sources per iteration: their weights are independent (two dependency chains of the exp polynomial
+    // in flight), and each lane still adds source j before source j + 1, so the sums are unchanged.
+    std::size_t j = b;
+    for (; j + 1 < e; j += 2) {
+        const float x0 = sx[j], y0 = sy[j], z0 = sz[j], v0 = sv[j];
+        const float x1 = sx[j + 1], y1 = sy[j + 1], z1 = sz[j + 1], v1 = sv[j + 1];
+        float f0[C], f1[C];
+        for (int c = 0; c < C; ++c) {
+            f0[c] = sf[c][j];
+            f1[c] = sf[c][j + 1];
+        }
+        for (int k = 0; k < kLanes; ++k) {
+            const float dx0 = px[k] - x0, dy0 = py[k] - y0, dz0 = pz[k] - z0;
+            const float dx1 = px[k] - x1, dy1 = py[k] - y1, dz1 = pz[k] - z1;
+            const float d20 = dx0 * dx0 + dy0 * dy0 + dz0 * dz0;
+            const float d21 = dx1 * dx1 + dy1 * dy1 + dz1 * dz1;
+            const float t0 = 1.0f - d20 * invCut2, t1 = 1.0f - d21 * invCut2;
+            const float w0 = t0 > 0.0f ? v0 * ExpNeg(std::min(d20 * inv2s2, xmax)) * (t0 * t0) : 0.0f;
+            const float w1 = t1 > 0.0f ? v1 * ExpNeg(std::min(d21 * inv2s2, xmax)) * (t1 * t1) : 0.0f;
+            for (int c = 0; c < C; ++c) a[c][k] += w0 * (f0[c] - pf[c][k]);
+            if constexpr (S) ws[k] += w0;
+            for (int c = 0; c < C; ++c) a[c][k] += w1 * (f1[c] - pf[c][k]);
+            if constexpr (S) ws[k] += w1;
+        }
+    }
+    for (; j < e; ++j) {
         const float xj = sx[j], yj = sy[j], zj = sz[j], vj = sv[j];
         float fj[C];
         for (int c = 0; c < C; ++c) fj[c] = sf[c][j];
@@ -149,39 +174,50 @@ void RadixSort(PsePartition* p, int bits) {
     }
 }
 
-// One exchange pass over channels f (C = 1 or 3) of the sorted snapshot: out[c][slot] = coef * Sum. With
-// maxSum, also *maxSum = max over targets of Sum_q V_q eta_t / sigma^3 (same pass, one more add per pair;
-// max is exact in any order, so the value does not depend on the chunking).
+// The slots [b, e) of the 9 rows (dj, dk) of the three cells i-1..i+1 around every occupied cell (one
+// contiguous key range per row; empty rows have b = e), in row order: the neighbour runs every exchange
+// pass of this PSE reuses (the positions do not move between sub-steps, nor before the heat PSE).
+void BuildNeighbourRuns(PsePartition* p) {
+    const std::size_t cells = p->cellKey.size();
+    p->rowRun.resize(18 * cells);
+    ParallelChunks(cells, 64, [&](std::size_t cb, std::size_t ce) {
+        for (std::size_t c = cb; c < ce; ++c) {
+            const std::uint64_t key = p->cellKey[c];
+            std::uint32_t* run = &p->rowRun[18 * c];
+            for (int dk = -1; dk <= 1; ++dk)
+                for (int dj = -1; dj <= 1; ++dj, run += 2) {
+                    const std::int64_t off = std::int64_t(p->nx) * (dj + std::int64_t(p->ny) * dk);
+                    const std::uint64_t lo = std::uint64_t(std::int64_t(key) + off - 1);
+                    const std::uint64_t hi = std::uint64_t(std::int64_t(key) + off + 1);
+                    const auto first = std::lower_bound(p->cellKey.begin(), p->cellKey.end(), lo);
+                    const auto last = std::upper_bound(first, p->cellKey.end(), hi);
+                    run[0] = p->cellStart[std::size_t(first - p->cellKey.begin())];
+                    run[1] = p->cellStart[std::size_t(last - p->cellKey.begin())];
+                }
+        }
+    });
+}
+
+// One exchange pass over channels f (C = 1 or 3) of the sorted snapshot: out[c][slot] = the exchange sum
+// (the caller applies the coefficient, so that a change of sub-steps needs no second pass). With maxSum,
+// also *maxSum = max over targets of Sum_q V_q eta_t / sigma^3 (same pass, one more add per pair; max is
+// exact in any order, so the value does not depend on the chunking).
 template <int C>
-void Exchange(const PsePartition& p, float sigma, float coef, std::vector<float>* out, float* maxSum = nullptr) {
+void Exchange(const PsePartition& p, float sigma, std::vector<float>* out, float* maxSum = nullptr) {
     const float inv2s2 = 1.0f / (2.0f * sigma * sigma);
     const float cut = kPseCutoff * sigma;
     const float invCut2 = 1.0f / (cut * cut);
     const std::size_t cells = p.cellKey.size();
     const float* sf[3] = {p.f[0].data(), C > 1 ? p.f[1].data() : nullptr, C > 2 ? p.f[2].data() : nullptr};
     const bool sum = maxSum != nullptr;
+    auto run = C == 3 ? (sum ? PseBlock3S : PseBlock3) : (sum ? PseBlock1S : PseBlock1);
     auto block = [&](std::size_t cb, std::size_t ce) {
         alignas(64) float px[kLanes], py[kLanes], pz[kLanes];
         alignas(64) float pf[3][kLanes];
         alignas(64) float acc[4][kLanes];
-        std::size_t runB[9], runE[9];
         float best = 0.0f;
         for (std::size_t c = cb; c < ce; ++c) {
-            // The 9 rows (dj, dk) of three cells i-1..i+1 each: one contiguous key range per row.
-            const std::uint64_t key = p.cellKey[c];
-            int runs = 0;
-            for (int dk = -1; dk <= 1; ++dk)
-                for (int dj = -1; dj <= 1; ++dj) {
-                    const std::int64_t off = std::int64_t(p.nx) * (dj + std::int64_t(p.ny) * dk);
-                    const std::uint64_t lo = std::uint64_t(std::int64_t(key) + off - 1);
-                    const std::uint64_t hi = std::uint64_t(std::int64_t(key) + off + 1);
-                    const auto first = std::lower_bound(p.cellKey.begin(), p.cellKey.end(), lo);
-                    const auto last = std::upper_bound(first, p.cellKey.end(), hi);
-                    if (first == last) continue;
-                    runB[runs] = p.cellStart[std::size_t(first - p.cellKey.begin())];
-                    runE[runs] = p.cellStart[std::size_t(last - p.cellKey.begin())];
-                    ++runs;
-                }
+            const std::uint32_t* rows = &p.rowRun[18 * c];
             const std::size_t tb = p.cellStart[c], te = p.cellStart[c + 1];
             for (std::size_t t0 = tb; t0 < te; t0 += kLanes) {
                 const std::size_t m = std::min<std::size_t>(kLanes, te - t0);
@@ -196,13 +232,12 @@ void Exchange(const PsePartition& p, float sigma, float coef, std::vector<float>
                     }
                     acc[C][k] = 0.0f;
                 }
-                for (int r = 0; r < runs; ++r) {
-                    auto run = C == 3 ? (sum ? PseBlock3S : PseBlock3) : (sum ? PseBlock1S : PseBlock1);
-                    run(p.x.data(), p.y.data(), p.z.data(), p.vol.data(), sf, runB[r], runE[r], px, py, pz, pf, inv2s2,
-                        invCut2, acc);
-                }
+                for (int r = 0; r < 9; ++r)
+                    if (rows[2 * r] < rows[2 * r + 1])
+                        run(p.x.data(), p.y.data(), p.z.data(), p.vol.data(), sf, rows[2 * r], rows[2 * r + 1], px, py,
+                            pz, pf, inv2s2, invCut2, acc);
                 for (std::size_t k = 0; k < m; ++k) {
-                    for (int ch = 0; ch < C; ++ch) out[ch][t0 + k] = coef * acc[ch][k];
+                    for (int ch = 0; ch < C; ++ch) out[ch][t0 + k] = acc[ch][k];
                     best = std::max(best, acc[C][k]);
                 }
             }
@@ -264,7 +299,8 @@ void DiffuseChannels(PhysicsScratch& ps, float dt, float diff, std::vector<float
     // lattice value (2 pi)^(3/2) mass sigma^3 that kPseMaxStep was chosen for. Vortons packed denser than a
     // lattice (1000 at one point: ~100x) multiply it and the update overshoots with growing amplitude, so
     // past 1.5x the sub-steps grow by that factor (vorton lattices measure about 1: unchanged there). The
-    // first sub-step's exchange measures it; when it asks for more sub-steps, that pass is redone.
+    // first sub-step's exchange measures it; when it asks for more sub-steps, only the coefficient of that
+    // pass changes (the pass returns the sum before the coefficient: coef * sum is the same product).
     static const double kLatticeSum = kTwoPiPow1p5 * PseMass(kPseCutoff);
     auto substeps = [&](double crowd) {
         const double want = std::ceil(double(dt) * rate * (crowd > 1.5 ? crowd : 1.0) / kPseMaxStep);
@@ -290,26 +326,25 @@ void DiffuseChannels(PhysicsScratch& ps, float dt, float diff, std::vector<float
         });
         if (it == 0) {
             float maxSum = 0.0f;
-            Exchange<C>(p, sigma, coef, delta, &maxSum);
+            Exchange<C>(p, sigma, delta, &maxSum);
             const int need = substeps(double(maxSum) / kLatticeSum);
             if (need > sub) {
                 sub = need;
                 coef = coefFor(sub);
-                Exchange<C>(p, sigma, coef, delta);
             }
         } else {
-            Exchange<C>(p, sigma, coef, delta);
+            Exchange<C>(p, sigma, delta);
         }
         ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
             for (std::size_t s = b; s < e; ++s) {
                 const std::uint32_t id = p.order[s];
                 if (residual) {
-                    const float y = delta[0][s] + (*residual)[id];
+                    const float y = coef * delta[0][s] + (*residual)[id];
                     const float t = p.f[0][s] + y;
                     (*residual)[id] = y - (t - p.f[0][s]);
                     (*fields[0])[id] = t;
                 } else {
-                    for (int c = 0; c < C; ++c) (*fields[c])[id] = p.f[c][s] + delta[c][s];
+                    for (int c = 0; c < C; ++c) (*fields[c])[id] = p.f[c][s] + coef * delta[c][s];
                 }
             }
         });
@@ -321,6 +356,7 @@ void Prepare(const VortonSet& vs, PhysicsScratch& ps) {
     ps.pseSigma = PseSigma(vs.radius);
     BuildPsePartition(vs.pos, kPseCutoff * ps.pseSigma, &ps.pse);
     SnapshotGeometry(vs, &ps.pse);
+    BuildNeighbourRuns(&ps.pse);
 }
 
 }  // namespace
