@@ -4,6 +4,9 @@
 //   tracer_bandwidth_fraction      tracer advection bytes/s / large-memcpy bandwidth
 //   speedup_2_threads              whole-step 1-thread / 2-thread time on the reference load
 //   ms_step_*                      median ms per step of the reference and scale loads (tree-grid, mollify 2)
+//   ms_step_solver_<N>k[_method]   the vorton solver alone at 4k, 16k, 64k: tree-grid, Poisson free-space,
+//                                  tree-vortons with original leaves
+//   ms_pse_<N>k, ms_stretching_16k median ms of the PSE and stretching phases in the tree-grid solver loads
 //   bytes_per_vorton/_tracer       particle storage per particle (capacity, without render history)
 // CSV: metric,value,unit,target
 #include <algorithm>
@@ -75,9 +78,10 @@ double CopyBandwidth() {
 }
 
 std::unique_ptr<Simulation> Ring(int vortons, int tracers, int threads, bool fireBodies,
-                                 VelocityMethod method = VelocityMethod::TreeGrid) {
+                                 VelocityMethod method = VelocityMethod::TreeGrid, LeafMode leaf = LeafMode::Super) {
     Settings s;
     s.velocityMethod = method;
+    s.leaf = leaf;
     s.poissonBoundary = PoissonBoundary::FreeSpace;
     s.mollify = 2.0f;
     s.threads = threads;
@@ -126,17 +130,23 @@ double Median(std::vector<double> v) {
 }
 
 // Median ms per step over `steps` after `warm` warm-up steps (the median: a shared 2-vCPU machine has
-// neighbours, and one preempted step must not move the figure); optionally the mean phase times.
-double MsPerStep(Simulation& sim, int warm, int steps, PhaseTimes* phases = nullptr) {
+// neighbours, and one preempted step must not move the figure); optionally the mean phase times and the
+// median of each phase over the steps.
+double MsPerStep(Simulation& sim, int warm, int steps, PhaseTimes* phases = nullptr, PhaseTimes* medians = nullptr) {
     for (int k = 0; k < warm; ++k) sim.Step(1.0f / 30.0f);
     std::vector<double> ms(std::size_t(std::max(steps, 1)));
+    std::vector<double> phase[PhaseTimes::kCount];
     for (int k = 0; k < steps; ++k) {
         const double t0 = Now();
         sim.Step(1.0f / 30.0f);
         ms[std::size_t(k)] = 1e3 * (Now() - t0);
-        if (phases)
-            for (int p = 0; p < PhaseTimes::kCount; ++p) phases->ms[p] += sim.LastPhaseTimes().ms[p] / steps;
+        for (int p = 0; p < PhaseTimes::kCount; ++p) {
+            if (phases) phases->ms[p] += sim.LastPhaseTimes().ms[p] / steps;
+            if (medians) phase[p].push_back(sim.LastPhaseTimes().ms[p]);
+        }
     }
+    if (medians)
+        for (int p = 0; p < PhaseTimes::kCount; ++p) medians->ms[p] = phase[p].empty() ? 0.0 : Median(phase[p]);
     return Median(ms);
 }
 
@@ -276,21 +286,38 @@ int RunPerf(bool quick) {
         Row("ms_bodies_phase_50k_tracers_4_bodies", bodies / steps, "ms", "report");
         Row("body_coupling_step_ratio", msBodies / msPlain, "ratio", "report");
     }
-    // 4. The vorton solver alone (no tracers) at 16k and 64k vortons.
-    for (int n : {16000, 64000}) {
+    // 4. The vorton solver alone (no tracers) at 4k, 16k and 64k vortons: tree-grid (with the PSE and
+    // stretching phases, medians over the steps), Poisson free-space and tree-vortons with original leaves
+    // (issue 16's three methods). Row names without a suffix are tree-grid.
+    for (int n : {4000, 16000, 64000}) {
+        const int solverSteps = quick ? 3 : 10;
         auto sim = Ring(n, 0, 2, false);
         char name[64];
         std::snprintf(name, sizeof name, "ms_step_solver_%dk", n / 1000);
-        PhaseTimes ph;
-        Row(name, MsPerStep(*sim, 1, quick ? 3 : 10, &ph), "ms", n == 16000 ? "<=7.4" : "<=64");
+        PhaseTimes ph, med;
+        Row(name, MsPerStep(*sim, 1, solverSteps, &ph, &med), "ms",
+            n == 4000 ? "<=0.7" : n == 16000 ? "<=7.4" : "<=64");
         PrintPhases(name, ph);
+        if (n != 4000) {
+            std::snprintf(name, sizeof name, "ms_pse_%dk", n / 1000);
+            Row(name, med.ms[kPhasePse], "ms", n == 16000 ? "<=1" : "<=4");
+        }
+        if (n == 16000) Row("ms_stretching_16k", med.ms[kPhaseStretching], "ms", "<=0.5");
         // The same with the Poisson solver (free-space boundary, mollify 2): at 64k vortons its velocity error
         // is below 3 % (docs/results/speed_error.csv), so it is the fast path there.
         auto poisson = Ring(n, 0, 2, false, VelocityMethod::Poisson);
         std::snprintf(name, sizeof name, "ms_step_solver_%dk_poisson_free_space", n / 1000);
         PhaseTimes pp;
-        Row(name, MsPerStep(*poisson, 1, quick ? 3 : 10, &pp), "ms", n == 16000 ? "<=7.4" : "<=64");
+        Row(name, MsPerStep(*poisson, 1, solverSteps, &pp), "ms",
+            n == 4000 ? "report" : n == 16000 ? "<=7.4" : "<=64");
         PrintPhases(name, pp);
+        // Tree-vortons with the original vortons in the leaves (the accurate treecode; issue 16 compares it
+        // with the article sample's tree-vortons: 1.76 / 7.8 / 42.0 ms at 4k / 16k / 64k on this machine class).
+        auto tree = Ring(n, 0, 2, false, VelocityMethod::TreeVortons, LeafMode::Original);
+        std::snprintf(name, sizeof name, "ms_step_solver_%dk_tree_vortons", n / 1000);
+        PhaseTimes pt;
+        Row(name, MsPerStep(*tree, 1, solverSteps, &pt), "ms", n == 4000 ? "<1.76" : n == 16000 ? "<7.8" : "<42");
+        PrintPhases(name, pt);
     }
     // 5. Scale loads.
     {
