@@ -24,8 +24,8 @@
 // Heat: the same operator with kappa on T, conserving the heat content Sum (T - T0) V.
 //
 // Determinism: a gather formulation. Every vorton sums its own exchange over the vortons of the 27
-// cells around its cell, in a fixed order (rows of the sorted partition), from a snapshot of the
-// values; it writes only itself. The pair term computed from either side is the exact negative
+// cells around its cell, in a fixed order (rows of the sorted partition, found once per PSE and reused by
+// every sub-step and by the heat PSE), from a snapshot of the values; it writes only itself. The pair term computed from either side is the exact negative
 // (x_q - x_p = -(x_p - x_q) in IEEE arithmetic), so total circulation and heat change only by the
 // rounding of the per-vorton sums. No races, bits independent of the thread count and of the SIMD width
 // (targets of one cell in blocks of 16, each lane summing in the same order; exp is a fixed polynomial
@@ -82,7 +82,9 @@ inline __attribute__((always_inline)) void PseBody(const float* __restrict sx, c
     if constexpr (S)
         for (int k = 0; k < kLanes; ++k) ws[k] = acc[C][k];
     // Two sources per iteration: their weights are independent (two dependency chains of the exp polynomial
-    // in flight), and each lane still adds source j before source j + 1, so the sums are unchanged.
+    // in flight), and each lane still adds source j before source j + 1, so the sums are unchanged. Written
+    // out by hand: with the weight in a helper function, or U sources in arrays, gcc 12 emits slower code
+    // (measured: 4.9 ms and not vectorised at all, against 4.4 ms for this form; 16k ring, 1 thread).
     std::size_t j = b;
     for (; j + 1 < e; j += 2) {
         const float x0 = sx[j], y0 = sy[j], z0 = sz[j], v0 = sv[j];
