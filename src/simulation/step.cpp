@@ -224,6 +224,13 @@ private:
 
 // The pipeline of SPEC §2 for one step; each line a stage, every stage checked before the next runs.
 void RunStep(Simulation::Impl& s, float dt, StepStatus& result) {
+    // Which node velocities this step's stages read (velocity_stage.h); "every node" again after the step,
+    // for callers that evaluate the velocity outside a step and read the nodes themselves.
+    struct NodesRead {
+        detail::VelocityContext& vc;
+        ~NodesRead() { vc.nodesReadAnywhere = true; }
+    } nodesRead{s.velocity};
+    s.velocity.nodesReadAnywhere = detail::NodesReadAnywhere(s.settings, !s.bodies.empty());
     StepRun run(s, dt, result);
     if (!run.Velocity()) return;  // 1-2. grid, velocity
     run.PlanSubsteps();

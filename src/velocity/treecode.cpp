@@ -354,12 +354,13 @@ void BuildTree(TreeCode& tree, const SourceSet& src, const UniformGrid& grid, Le
     tree.Build(src, grid, leaf);
 }
 
-void TreeVelocity(const TreeCode& tree, const SourceSet& src, float theta, const Vec3Array& targets, Vec3Array* u) {
+void TreeVelocity(const TreeCode& tree, const SourceSet& src, float theta, const Vec3Array& targets, Vec3Array* u,
+                  const std::uint8_t* need) {
     if (src.size() != tree.sourceCount) {  // Defensive: the tree belongs to another source set.
         DirectVelocity(src, targets, u);
         return;
     }
-    tree.Query(theta, targets, u);
+    tree.Query(theta, targets, need, u);
 }
 
 TreeStats GetTreeStats(const TreeCode& tree) {

@@ -28,7 +28,11 @@ TreeCodePtr CreateTreeCode();
 void BuildTree(TreeCode& tree, const SourceSet& src, const UniformGrid& grid, LeafMode leaf);
 /// Velocity at targets (overwrites u), parallel over fixed chunks of targets. `src` must be the set the
 /// tree was built from. Not reentrant on the same tree (it reuses the tree's scratch buffers).
-void TreeVelocity(const TreeCode& tree, const SourceSet& src, float theta, const Vec3Array& targets, Vec3Array* u);
+/// need (optional, one flag per target): only the targets with need[t] != 0 are evaluated, the others
+/// get 0; each evaluated target gets exactly the bits of an evaluation without the mask (the targets are
+/// grouped and each group's interaction list chosen as if every target were evaluated).
+void TreeVelocity(const TreeCode& tree, const SourceSet& src, float theta, const Vec3Array& targets, Vec3Array* u,
+                  const std::uint8_t* need = nullptr);
 
 /// Counters of the last TreeVelocity call (for the benchmark and tests; never influence results).
 struct TreeStats {

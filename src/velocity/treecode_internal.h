@@ -102,14 +102,18 @@ public:
     mutable TreeStats stats;
 
     void Build(const SourceSet& src, const UniformGrid& grid, LeafMode mode);
-    void Query(float theta, const Vec3Array& targets, Vec3Array* u) const;
+    void Query(float theta, const Vec3Array& targets, const std::uint8_t* need, Vec3Array* u) const;
 
 private:
     void ReduceLeaf(std::size_t g, std::uint32_t b, std::uint32_t e);
     void ReduceParent(std::size_t g);
     void Finish(std::size_t g);
+    /// The interaction lists (s.mono, s.dip) of the block of m targets p*.
     void WalkBlock(TreeScratch& s, const float* px, const float* py, const float* pz, std::size_t m, float theta2,
-                   bool original, float* ox, float* oy, float* oz) const;
+                   bool original) const;
+    /// The lists of s summed at the m targets p* (padded to whole SIMD blocks) into o*.
+    void SumBlock(const TreeScratch& s, const float* px, const float* py, const float* pz, std::size_t m, float* ox,
+                  float* oy, float* oz) const;
 };
 
 }  // namespace vorton::detail

@@ -36,6 +36,7 @@ namespace {
 
 constexpr std::size_t kBlock = 128;      // Targets per block (a multiple of the 16 SIMD lanes); measured best
                                          // of 32..256 on the ring (walk cost vs list length).
+static_assert(kBlock <= 256, "block lanes are indexed by std::uint8_t");
 constexpr std::uint32_t kDirectMax = 8;  // Original leaves: cells with this few sources are not opened.
 constexpr int kLanes = kKernelLanes;
 
@@ -84,7 +85,7 @@ VORTON_SIMD_CLONES void DipoleBlock16(
 }  // namespace
 
 void TreeCode::WalkBlock(TreeScratch& s, const float* px, const float* py, const float* pz, std::size_t m,
-                         float theta2, bool original, float* ox, float* oy, float* oz) const {
+                         float theta2, bool original) const {
     // Box of the block's targets.
     float lo[3] = {px[0], py[0], pz[0]}, hi[3] = {px[0], py[0], pz[0]};
     for (std::size_t k = 1; k < m; ++k) {
@@ -142,17 +143,22 @@ void TreeCode::WalkBlock(TreeScratch& s, const float* px, const float* py, const
     }
     // Outliers of the grid fit: always summed directly.
     if (inside < sorted.size()) pushSources(std::uint32_t(inside), std::uint32_t(sorted.size() - inside));
-
-    for (std::size_t k0 = 0; k0 < m; k0 += kLanes) {
-        MonoBlock16(L.data(), L.size(), px + k0, py + k0, pz + k0, ox + k0, oy + k0, oz + k0);
-        if (!D.empty()) DipoleBlock16(D.data(), D.size(), px + k0, py + k0, pz + k0, ox + k0, oy + k0, oz + k0);
-    }
     s.statMono += L.size();
     s.statDip += D.size();
     s.statOrig += originals;
 }
 
-void TreeCode::Query(float theta, const Vec3Array& targets, Vec3Array* u) const {
+void TreeCode::SumBlock(const TreeScratch& s, const float* px, const float* py, const float* pz, std::size_t m,
+                        float* ox, float* oy, float* oz) const {
+    const std::vector<TreeSource>& L = s.mono;
+    const std::vector<TreeDipole>& D = s.dip;
+    for (std::size_t k0 = 0; k0 < m; k0 += kLanes) {
+        MonoBlock16(L.data(), L.size(), px + k0, py + k0, pz + k0, ox + k0, oy + k0, oz + k0);
+        if (!D.empty()) DipoleBlock16(D.data(), D.size(), px + k0, py + k0, pz + k0, ox + k0, oy + k0, oz + k0);
+    }
+}
+
+void TreeCode::Query(float theta, const Vec3Array& targets, const std::uint8_t* need, Vec3Array* u) const {
     const std::size_t m = targets.size();
     u->resize(m);
     stats = TreeStats{};
@@ -215,19 +221,44 @@ void TreeCode::Query(float theta, const Vec3Array& targets, Vec3Array* u) const 
         if (slot >= scratch.size()) throw std::logic_error("TreeCode::Query: arena slot beyond max_concurrency");
         TreeScratch& s = scratch[slot];
         alignas(64) float px[kBlock], py[kBlock], pz[kBlock], ox[kBlock], oy[kBlock], oz[kBlock];
+        std::uint8_t lane[kBlock];
         for (std::size_t blk = b; blk < e; ++blk) {
             const std::size_t t0 = blockStart[blk], cnt = blockStart[blk + 1] - t0;
-            for (std::size_t k = 0; k < kBlock; ++k) {
-                // Padded to whole SIMD blocks with copies of the last target (results discarded).
-                const std::uint32_t t = tidx[t0 + std::min(k, cnt - 1)];
+            if (cnt > kBlock) throw std::logic_error("TreeCode::Query: block beyond kBlock targets");
+            // The targets that are read (all without a mask), in block order; the others get 0.
+            std::size_t live = 0;
+            for (std::size_t k = 0; k < cnt; ++k) {
+                const std::uint32_t t = tidx[t0 + k];
+                if (!need || need[t]) {
+                    lane[live++] = std::uint8_t(k);
+                } else {
+                    u->x[t] = 0.0f;
+                    u->y[t] = 0.0f;
+                    u->z[t] = 0.0f;
+                }
+            }
+            if (live == 0) continue;
+            for (std::size_t k = 0; k < cnt; ++k) {
+                const std::uint32_t t = tidx[t0 + k];
                 px[k] = targets.x[t];
                 py[k] = targets.y[t];
                 pz[k] = targets.z[t];
+            }
+            // The walk sees the box of all the block's targets, as a full evaluation does, so each live
+            // target sums the same list in the same order: the same bits as without the mask.
+            WalkBlock(s, px, py, pz, cnt, theta2, original);
+            // Live targets packed to the front (lane[k] >= k: in place), padded to whole SIMD blocks with
+            // copies of the last one (results discarded); each lane's sum depends on its own target only.
+            for (std::size_t k = 0; k < kBlock; ++k) {
+                const std::size_t from = k < live ? lane[k] : live - 1;
+                px[k] = px[from];
+                py[k] = py[from];
+                pz[k] = pz[from];
                 ox[k] = oy[k] = oz[k] = 0.0f;
             }
-            WalkBlock(s, px, py, pz, cnt, theta2, original, ox, oy, oz);
-            for (std::size_t k = 0; k < cnt; ++k) {
-                const std::uint32_t t = tidx[t0 + k];
+            SumBlock(s, px, py, pz, live, ox, oy, oz);
+            for (std::size_t k = 0; k < live; ++k) {
+                const std::uint32_t t = tidx[t0 + lane[k]];
                 u->x[t] = ox[k];
                 u->y[t] = oy[k];
                 u->z[t] = oz[k];

@@ -45,13 +45,28 @@ void BuildPicSources(const VortonSet& vortons, const Vec3Array& vpos, VelocityCo
         vc.picSources.Set(n, vc.nodePositions.get(n), nodeAlpha.get(n) * float(1.0 / (4.0 * 3.14159265358979)), rho);
 }
 
-// Evaluates the field of `src` at targets with the method's evaluator (tree or direct).
+// Evaluates the field of `src` at targets with the method's evaluator (tree or direct); the tree evaluates
+// only the targets flagged in need (when given).
 void EvaluateAt(const Settings& s, VelocityContext& vc, const SourceSet& src, bool useTree, const Vec3Array& targets,
-                Vec3Array* u) {
+                Vec3Array* u, const std::uint8_t* need = nullptr) {
     if (useTree)
-        TreeVelocity(*vc.tree, src, s.theta, targets, u);
+        TreeVelocity(*vc.tree, src, s.theta, targets, u, need);
     else
         DirectVelocity(src, targets, u);
+}
+
+// The nodes the particles of this evaluation read (VelocityContext::nodeVelocity): the vortons' stencils when
+// they sample the grid, the Jacobian's differences around them when stretching or relaxation read it there
+// (at the vortons' positions: both run after the step's first evaluation, whose targets those are), and the
+// tracers' stencils when they are sampled.
+const std::uint8_t* NeededNodes(const Settings& s, const VelocityTargets& t, bool tracers, VelocityContext& vc) {
+    const bool jacobian = s.stretching || s.relaxation > 0.0f;
+    const bool vortonsSample = IsGridMethod(s.velocityMethod);
+    vc.nodeMask.Reset(vc.grid);
+    if (vortonsSample || jacobian) vc.nodeMask.Mark(t.vortons, jacobian);
+    if (tracers) vc.nodeMask.Mark(*t.tracers, false);
+    vc.nodeMask.Finish(&vc.nodeNeeded);
+    return vc.nodeNeeded.data();
 }
 
 // Samples the node velocity at particles; those outside the velocity grid are evaluated directly. Returns
@@ -96,6 +111,10 @@ void AddAmbient(Vec3 w, Vec3Array* u) {
 }
 
 }  // namespace
+
+bool NodesReadAnywhere(const Settings& s, bool haveBodies) {
+    return haveBodies || s.adaptiveSubsteps || (s.remeshInterval > 0 && s.smagorinsky > 0.0f);
+}
 
 bool SampleTracerVelocity(const Settings& settings, VelocityContext& vc, const Vec3Array& tpos, Vec3Array* ut,
                           double* ms) {
@@ -158,7 +177,11 @@ void EvaluateVelocity(const Settings& s, const VortonSet& vortons, const Velocit
                                            &vc.velocityGrid, &vc.nodeVelocity);
         vc.hasNodeVelocity = true;
     } else if (IsGridMethod(m) || haveTracers || (s.stretching && m != VelocityMethod::DirectVortons)) {
-        EvaluateAt(s, vc, *src, tree, vc.nodePositions, &vc.nodeVelocity);
+        // The treecode evaluates node by node: only the nodes something reads, unless a later stage may
+        // read any node. (Direct-grid keeps every node: it is the slow reference, and its test reads them all.)
+        const std::uint8_t* need =
+            tree && !vc.nodesReadAnywhere ? NeededNodes(s, t, haveTracers && ut, vc) : nullptr;
+        EvaluateAt(s, vc, *src, tree, vc.nodePositions, &vc.nodeVelocity, need);
         vc.hasNodeVelocity = true;
     }
     if (vc.hasNodeVelocity) {

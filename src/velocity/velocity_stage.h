@@ -9,6 +9,7 @@
 #include "core/arrays.h"
 #include "core/particle_sets.h"
 #include "core/timer.h"
+#include "grid/node_mask.h"
 #include "grid/uniform_grid.h"
 #include "velocity/kernel.h"
 #include "velocity/poisson.h"
@@ -27,8 +28,16 @@ struct VelocityContext {
     Vec3Array picAlpha, picNodeAlpha;  ///< Scratch of the PIC splat.
     SlabBins splatBins;  ///< Scratch of the PIC splat.
     Vec3Array nodePositions;
-    Vec3Array nodeVelocity;  ///< Valid when hasNodeVelocity.
+    /// Valid when hasNodeVelocity: at every node, or (treecode methods, nodesReadAnywhere false) at the
+    /// nodes the vortons and tracers read (their stencils and, when stretching or relaxation read the
+    /// Jacobian at the vortons, its differences), the others 0.
+    Vec3Array nodeVelocity;
     bool hasNodeVelocity = false;
+    /// Set by the step before it runs (NodesReadAnywhere): a later stage reads the node velocity away from
+    /// the vortons and tracers, so every node is evaluated. True by default (always correct).
+    bool nodesReadAnywhere = true;
+    NodeMask nodeMask;                     ///< Scratch: nodes the particles read.
+    std::vector<std::uint8_t> nodeNeeded;  ///< Per node: 1 = evaluated (when the mask is in use).
     PackedField packedVelocity;  ///< nodeVelocity packed for sampling (grid methods, tracers).
     std::vector<float> nodeJacobian[9];  ///< d u_a / d x_b at nodes (stretching), when computed.
     bool hasNodeJacobian = false;
@@ -49,6 +58,12 @@ struct VelocityTargets {
     Vec3Array* tracerVelocity = nullptr;
     PositionBox* tracerBox = nullptr;
 };
+
+/// True when a stage after the velocity stage reads the node velocity (or its Jacobian) at points other
+/// than the vortons' and tracers' own positions, so that every node must be evaluated: the bodies (fluid
+/// velocity at their contact points), adaptive sub-stepping (the largest node gradient over the grid) and
+/// the remesh's subgrid eddy viscosity (the Jacobian at lattice nodes).
+bool NodesReadAnywhere(const Settings& settings, bool haveBodies);
 
 /// Evaluates the velocity induced by the vortons (their vorticity and radii; at positions t.vortons, the
 /// vortons possibly moved by a predictor step) into *t.vortonVelocity, and at the tracers t.tracers into
