@@ -50,49 +50,65 @@ void NodeMask::Mark(const Vec3Array& p, bool jacobian) {
 void NodeMask::Finish(std::vector<std::uint8_t>* need) {
     const UniformGrid& g = mGrid;
     const int n0 = g.nodes[0], n1 = g.nodes[1], n2 = g.nodes[2];
+    const int c0 = mCells[0], c1 = mCells[1], c2 = mCells[2];
     const std::size_t nodes = g.NodeCount();
-    mStencilBits.resize(nodes);
-    need->resize(nodes);
-    // Cells whose stencil holds node index i on an axis: i - 1 and i, those in [0, cells).
-    auto cellRange = [&](int a, int i, int* lo, int* hi) {
-        *lo = std::max(i - 1, 0);
-        *hi = std::min(i, mCells[a] - 1);
-    };
-    // 1. Per node, the OR of the flags of the (up to 8) cells around it.
-    ParallelChunks(std::size_t(n2), 1, [&](std::size_t kb, std::size_t ke) {
-        for (int k = int(kb); k < int(ke); ++k) {
-            int k0, k1, j0, j1, i0, i1;
-            cellRange(2, k, &k0, &k1);
+    // 1. Per node, the OR of the flags of the (up to 8) cells around it: cells i - 1 and i on each axis, those
+    // in [0, cells). Separable: along x (nodes x, cells y z), then y, then z; plain bytes, contiguous rows.
+    std::vector<std::uint8_t>& cx = mScratch[0];
+    cx.resize(mCellCount);
+    ParallelChunks(mCellCount, 1 << 14, [&](std::size_t b, std::size_t e) {
+        for (std::size_t c = b; c < e; ++c) cx[c] = mCellFlags[c].load(std::memory_order_relaxed);
+    });
+    std::vector<std::uint8_t>& nx = mScratch[1];
+    nx.resize(std::size_t(n0) * std::size_t(c1) * std::size_t(c2));
+    ParallelChunks(std::size_t(c1) * std::size_t(c2), 64, [&](std::size_t b, std::size_t e) {
+        for (std::size_t r = b; r < e; ++r) {
+            const std::uint8_t* in = &cx[r * std::size_t(c0)];
+            std::uint8_t* out = &nx[r * std::size_t(n0)];
+            for (int i = 0; i < n0; ++i) out[i] = std::uint8_t((i > 0 ? in[i - 1] : 0) | (i < c0 ? in[i] : 0));
+        }
+    });
+    std::vector<std::uint8_t>& ny = mScratch[0];
+    ny.resize(std::size_t(n0) * std::size_t(n1) * std::size_t(c2));
+    ParallelChunks(std::size_t(c2), 1, [&](std::size_t b, std::size_t e) {
+        for (std::size_t k = b; k < e; ++k)
             for (int j = 0; j < n1; ++j) {
-                cellRange(1, j, &j0, &j1);
-                for (int i = 0; i < n0; ++i) {
-                    cellRange(0, i, &i0, &i1);
-                    std::uint8_t bits = 0;
-                    for (int ck = k0; ck <= k1; ++ck)
-                        for (int cj = j0; cj <= j1; ++cj)
-                            for (int ci = i0; ci <= i1; ++ci)
-                                bits |= mCellFlags[std::size_t(ci) + std::size_t(mCells[0]) * (std::size_t(cj) + std::size_t(mCells[1]) * std::size_t(ck))]
-                                            .load(std::memory_order_relaxed);
-                    mStencilBits[g.Index(i, j, k)] = bits;
-                }
+                const std::uint8_t* lo = j > 0 ? &nx[std::size_t(n0) * (std::size_t(j - 1) + std::size_t(c1) * k)] : nullptr;
+                const std::uint8_t* hi = j < c1 ? &nx[std::size_t(n0) * (std::size_t(j) + std::size_t(c1) * k)] : nullptr;
+                std::uint8_t* out = &ny[std::size_t(n0) * (std::size_t(j) + std::size_t(n1) * k)];
+                for (int i = 0; i < n0; ++i) out[i] = std::uint8_t((lo ? lo[i] : 0) | (hi ? hi[i] : 0));
             }
+    });
+    mStencilBits.resize(nodes);
+    const std::size_t layer = std::size_t(n0) * std::size_t(n1);
+    ParallelChunks(std::size_t(n2), 1, [&](std::size_t b, std::size_t e) {
+        for (std::size_t k = b; k < e; ++k) {
+            const std::uint8_t* lo = k > 0 ? &ny[layer * (k - 1)] : nullptr;
+            const std::uint8_t* hi = k < std::size_t(c2) ? &ny[layer * k] : nullptr;
+            std::uint8_t* out = &mStencilBits[layer * k];
+            for (std::size_t i = 0; i < layer; ++i) out[i] = std::uint8_t((lo ? lo[i] : 0) | (hi ? hi[i] : 0));
         }
     });
     // 2. A node is read when it is a stencil node, or a Jacobian stencil node's neighbour on some axis.
-    const std::size_t step[3] = {1, std::size_t(n0), std::size_t(n0) * std::size_t(n1)};
-    ParallelChunks(std::size_t(n2), 1, [&](std::size_t kb, std::size_t ke) {
-        for (int k = int(kb); k < int(ke); ++k)
-            for (int j = 0; j < n1; ++j)
+    need->resize(nodes);
+    const std::uint8_t* sb = mStencilBits.data();
+    ParallelChunks(std::size_t(n2), 1, [&](std::size_t b, std::size_t e) {
+        for (std::size_t k = b; k < e; ++k)
+            for (int j = 0; j < n1; ++j) {
+                const std::size_t row = std::size_t(n0) * (std::size_t(j) + std::size_t(n1) * k);
+                const std::uint8_t* s = sb + row;
+                // Rows above and below on y and z (the row itself where there is none: it adds nothing new).
+                const std::uint8_t* ym = j > 0 ? s - n0 : s;
+                const std::uint8_t* yp = j + 1 < n1 ? s + n0 : s;
+                const std::uint8_t* zm = k > 0 ? s - layer : s;
+                const std::uint8_t* zp = k + 1 < std::size_t(n2) ? s + layer : s;
+                std::uint8_t* out = need->data() + row;
                 for (int i = 0; i < n0; ++i) {
-                    const std::size_t c = g.Index(i, j, k);
-                    std::uint8_t read = mStencilBits[c] != 0;
-                    const int idx[3] = {i, j, k};
-                    for (int b = 0; b < 3 && !read; ++b) {
-                        if (idx[b] > 0 && (mStencilBits[c - step[b]] & 2)) read = 1;
-                        if (idx[b] + 1 < g.nodes[b] && (mStencilBits[c + step[b]] & 2)) read = 1;
-                    }
-                    (*need)[c] = read;
+                    const std::uint8_t xm = i > 0 ? s[i - 1] : 0, xp = i + 1 < n0 ? s[i + 1] : 0;
+                    const std::uint8_t jac = std::uint8_t((xm | xp | ym[i] | yp[i] | zm[i] | zp[i]) & 2);
+                    out[i] = std::uint8_t((s[i] | jac) != 0);
                 }
+            }
     });
 }
 

@@ -38,6 +38,7 @@ private:
     /// marking: the result is the union of the marks whatever the order, so it does not depend on threads.
     std::unique_ptr<std::atomic<std::uint8_t>[]> mCellFlags;
     std::vector<std::uint8_t> mStencilBits;  ///< Per node: OR of the flags of the cells whose stencil holds it.
+    std::vector<std::uint8_t> mScratch[2];   ///< The separable passes of Finish.
 };
 
 }  // namespace vorton::detail
