@@ -63,7 +63,8 @@ struct TreeMoments {
 
 /// Per-thread gather lists of one target block (capacity kept across blocks and calls).
 struct TreeScratch {
-    std::vector<TreeSource> mono;  ///< Supervortons and original vortons.
+    std::vector<TreeSource> mono;  ///< Supervortons and original vortons: the first monoCount entries.
+    std::size_t monoCount = 0;
     std::vector<TreeDipole> dip;   ///< Dipole-corrected supervortons.
     std::vector<std::uint32_t> stack;
     std::uint64_t statMono = 0, statDip = 0, statOrig = 0;
@@ -111,6 +112,8 @@ private:
     /// The interaction lists (s.mono, s.dip) of the block of m targets p*.
     void WalkBlock(TreeScratch& s, const float* px, const float* py, const float* pz, std::size_t m, float theta2,
                    bool original) const;
+    /// WalkBlock for supervorton leaves without dipoles (the default), branch-free.
+    void WalkSuper(TreeScratch& s, const float lo[3], const float hi[3], float theta2) const;
     /// The lists of s summed at the m targets p* (padded to whole SIMD blocks) into o*.
     void SumBlock(const TreeScratch& s, const float* px, const float* py, const float* pz, std::size_t m, float* ox,
                   float* oy, float* oz) const;

@@ -98,8 +98,12 @@ void TreeCode::WalkBlock(TreeScratch& s, const float* px, const float* py, const
     }
     std::vector<TreeSource>& L = s.mono;
     std::vector<TreeDipole>& D = s.dip;
-    L.clear();
     D.clear();
+    if (!dipole && !original) {
+        WalkSuper(s, lo, hi, theta2);
+        return;
+    }
+    L.clear();
     std::size_t originals = 0;
     auto pushSources = [&](std::uint32_t b, std::uint32_t count) {
         L.insert(L.end(), sorted.begin() + b, sorted.begin() + b + count);
@@ -143,9 +147,54 @@ void TreeCode::WalkBlock(TreeScratch& s, const float* px, const float* py, const
     }
     // Outliers of the grid fit: always summed directly.
     if (inside < sorted.size()) pushSources(std::uint32_t(inside), std::uint32_t(sorted.size() - inside));
+    s.monoCount = L.size();
     s.statMono += L.size();
     s.statDip += D.size();
     s.statOrig += originals;
+}
+
+// The reference configuration (supervorton leaves, no dipole terms): every cell visited is either taken as
+// its supervorton (one source, accepted, or a leaf) or opened. The decision is made without branches and
+// the entry written unconditionally (kept or overwritten), so the walk does not stall on mispredicted
+// acceptance tests; the decisions and their order are those of the general walk (same lists, same bits).
+// s.mono's size serves as its capacity here (never shrunk: no re-initialisation per block).
+void TreeCode::WalkSuper(TreeScratch& s, const float lo[3], const float hi[3], float theta2) const {
+    std::vector<TreeSource>& L = s.mono;
+    std::vector<std::uint32_t>& stack = s.stack;
+    std::size_t n = 0, top = 0;
+    auto room = [](auto& v, std::size_t need) {  // to the reserved capacity first (no allocation)
+        if (need > v.size()) v.resize(std::max(std::max(2 * v.size(), need), v.capacity()));
+    };
+    auto visit = [&](std::uint32_t g) {
+        const TreeNode& c = nodes[g];
+        const float e0 = std::max(std::max(lo[0] - c.cx, c.cx - hi[0]), 0.0f);
+        const float e1 = std::max(std::max(lo[1] - c.cy, c.cy - hi[1]), 0.0f);
+        const float e2 = std::max(std::max(lo[2] - c.cz, c.cz - hi[2]), 0.0f);
+        const float d2 = e0 * e0 + e1 * e1 + e2 * e2;
+        const bool take = (c.Count() == 1) | ((c.size2 < theta2 * d2) & (c.bmax2 < d2)) | (c.Kids() == 0);
+        __builtin_prefetch(&nodes[c.first]);  // read when this cell is popped (if opened; harmless if not)
+        L[n] = payload[g];
+        n += take;
+        stack[top] = g;
+        top += !take;
+    };
+    room(L, 1);
+    room(stack, 1);
+    visit(0);
+    while (top > 0) {
+        const TreeNode& c = nodes[stack[--top]];
+        room(L, n + 8);
+        room(stack, top + 8);
+        for (std::uint32_t ch = c.first, end = c.first + c.Kids(); ch < end; ++ch) visit(ch);
+    }
+    // Outliers of the grid fit: always summed directly.
+    const std::size_t outliers = sorted.size() - inside;
+    room(L, n + outliers);
+    std::copy(sorted.begin() + std::ptrdiff_t(inside), sorted.end(), L.begin() + std::ptrdiff_t(n));
+    n += outliers;
+    s.monoCount = n;
+    s.statMono += n;
+    s.statOrig += outliers;
 }
 
 void TreeCode::SumBlock(const TreeScratch& s, const float* px, const float* py, const float* pz, std::size_t m,
@@ -153,7 +202,7 @@ void TreeCode::SumBlock(const TreeScratch& s, const float* px, const float* py, 
     const std::vector<TreeSource>& L = s.mono;
     const std::vector<TreeDipole>& D = s.dip;
     for (std::size_t k0 = 0; k0 < m; k0 += kLanes) {
-        MonoBlock16(L.data(), L.size(), px + k0, py + k0, pz + k0, ox + k0, oy + k0, oz + k0);
+        MonoBlock16(L.data(), s.monoCount, px + k0, py + k0, pz + k0, ox + k0, oy + k0, oz + k0);
         if (!D.empty()) DipoleBlock16(D.data(), D.size(), px + k0, py + k0, pz + k0, ox + k0, oy + k0, oz + k0);
     }
 }
