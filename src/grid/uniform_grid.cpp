@@ -88,9 +88,11 @@ double UniformGrid::CellMeasure(int* activeAxes) const {
 
 void UniformGrid::NodePositions(Vec3Array* out) const {
     out->resize(NodeCount());
-    for (int k = 0; k < nodes[2]; ++k)
-        for (int j = 0; j < nodes[1]; ++j)
-            for (int i = 0; i < nodes[0]; ++i) out->set(Index(i, j, k), NodePosition(i, j, k));
+    ParallelChunks(std::size_t(nodes[2]), 1, [&](std::size_t kb, std::size_t ke) {
+        for (int k = int(kb); k < int(ke); ++k)
+            for (int j = 0; j < nodes[1]; ++j)
+                for (int i = 0; i < nodes[0]; ++i) out->set(Index(i, j, k), NodePosition(i, j, k));
+    });
 }
 
 UniformGrid FitGrid(const Vec3Array& points, const Vec3Array* extra, std::size_t targetCells, float margin,

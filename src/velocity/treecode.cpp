@@ -54,19 +54,25 @@ void LeafGeometry::Set(const UniformGrid& g) {
     }
 }
 
+std::uint64_t LeafGeometry::AxisKey(int a, float p) const {
+    if (collapsed[a]) return 0;  // a collapsed axis has one layer of cells: every coordinate belongs
+    const float t = (p - min[a]) * invCell[a];
+    // Within half a cell outside the grid: clamped into the boundary cell (cell boxes come from the
+    // sources themselves, so this only loosens nothing); further out, or NaN: an outlier.
+    if (!(t >= -0.5f && t <= float(cells[a]) + 0.5f)) return kOutsideKey;
+    // floor(t) without the libm call (t is finite and small here): truncate, then step down below 0.
+    const int ti = int(t);
+    const int i = std::clamp(ti - int(float(ti) > t), 0, cells[a] - 1);
+    return Spread3(std::uint64_t(i)) << a;
+}
+
 std::uint64_t LeafGeometry::Key(float px, float py, float pz) const {
     const float p[3] = {px, py, pz};
     std::uint64_t key = 0;
     for (int a = 0; a < 3; ++a) {
-        if (collapsed[a]) continue;  // a collapsed axis has one layer of cells: every coordinate belongs
-        const float t = (p[a] - min[a]) * invCell[a];
-        // Within half a cell outside the grid: clamped into the boundary cell (cell boxes come from the
-        // sources themselves, so this only loosens nothing); further out, or NaN: an outlier.
-        if (!(t >= -0.5f && t <= float(cells[a]) + 0.5f)) return kOutsideKey;
-        // floor(t) without the libm call (t is finite and small here): truncate, then step down below 0.
-        const int ti = int(t);
-        const int i = std::clamp(ti - int(float(ti) > t), 0, cells[a] - 1);
-        key |= Spread3(std::uint64_t(i)) << a;
+        const std::uint64_t k = AxisKey(a, p[a]);
+        if (k == kOutsideKey) return kOutsideKey;
+        key |= k;
     }
     return key;
 }
@@ -355,12 +361,12 @@ void BuildTree(TreeCode& tree, const SourceSet& src, const UniformGrid& grid, Le
 }
 
 void TreeVelocity(const TreeCode& tree, const SourceSet& src, float theta, const Vec3Array& targets, Vec3Array* u,
-                  const std::uint8_t* need) {
+                  const std::uint8_t* need, const UniformGrid* nodesOf) {
     if (src.size() != tree.sourceCount) {  // Defensive: the tree belongs to another source set.
         DirectVelocity(src, targets, u);
         return;
     }
-    tree.Query(theta, targets, need, u);
+    tree.Query(theta, targets, need, nodesOf, u);
 }
 
 TreeStats GetTreeStats(const TreeCode& tree) {

@@ -31,8 +31,10 @@ void BuildTree(TreeCode& tree, const SourceSet& src, const UniformGrid& grid, Le
 /// need (optional, one flag per target): only the targets with need[t] != 0 are evaluated, the others
 /// get 0; each evaluated target gets exactly the bits of an evaluation without the mask (the targets are
 /// grouped and each group's interaction list chosen as if every target were evaluated).
+/// nodesOf (optional): the targets are the nodes of that grid in index order (UniformGrid::NodePositions),
+/// which lets their leaf keys come from one table per axis (the same keys).
 void TreeVelocity(const TreeCode& tree, const SourceSet& src, float theta, const Vec3Array& targets, Vec3Array* u,
-                  const std::uint8_t* need = nullptr);
+                  const std::uint8_t* need = nullptr, const UniformGrid* nodesOf = nullptr);
 
 /// Counters of the last TreeVelocity call (for the benchmark and tests; never influence results).
 struct TreeStats {

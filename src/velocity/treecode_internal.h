@@ -49,6 +49,8 @@ struct LeafGeometry {
     void Set(const UniformGrid& g);
     /// Morton key of the leaf cell holding p; kOutsideKey beyond the grid by over half a cell (or NaN).
     std::uint64_t Key(float px, float py, float pz) const;
+    /// Axis a's bits of Key for coordinate p (0 on a collapsed axis), or kOutsideKey.
+    std::uint64_t AxisKey(int a, float p) const;
 };
 
 /// Stable parallel LSD radix sort of (key, index) by key (keys < 2^bits or kOutsideKey, which sorts last).
@@ -94,6 +96,7 @@ public:
     // Query scratch (TreeVelocity is not reentrant on one tree).
     mutable std::vector<std::uint64_t> tkey, tkeyTmp;
     mutable std::vector<std::uint32_t> tidx, tidxTmp, thist, blockStart;
+    mutable std::vector<std::uint64_t> axisKey[3];  ///< Per-axis key bits of grid nodes (Query with nodesOf).
     /// One scratch per slot of the calling arena (this_task_arena::current_thread_index), created and
     /// reserved serially before the walk to the largest list any block needed so far: a warm query allocates
     /// nothing whichever thread happens to take the block that needs the most (the high-water mark is a
@@ -103,7 +106,8 @@ public:
     mutable TreeStats stats;
 
     void Build(const SourceSet& src, const UniformGrid& grid, LeafMode mode);
-    void Query(float theta, const Vec3Array& targets, const std::uint8_t* need, Vec3Array* u) const;
+    void Query(float theta, const Vec3Array& targets, const std::uint8_t* need, const UniformGrid* nodesOf,
+               Vec3Array* u) const;
 
 private:
     void ReduceLeaf(std::size_t g, std::uint32_t b, std::uint32_t e);

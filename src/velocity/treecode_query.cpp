@@ -207,7 +207,8 @@ void TreeCode::SumBlock(const TreeScratch& s, const float* px, const float* py, 
     }
 }
 
-void TreeCode::Query(float theta, const Vec3Array& targets, const std::uint8_t* need, Vec3Array* u) const {
+void TreeCode::Query(float theta, const Vec3Array& targets, const std::uint8_t* need, const UniformGrid* nodesOf,
+                     Vec3Array* u) const {
     const std::size_t m = targets.size();
     u->resize(m);
     stats = TreeStats{};
@@ -219,12 +220,39 @@ void TreeCode::Query(float theta, const Vec3Array& targets, const std::uint8_t* 
     // 1. Sort the targets by leaf cell so that blocks are compact (targets beyond the grid sort last).
     tkey.resize(m);
     tidx.resize(m);
-    ParallelChunks(m, 4096, [&](std::size_t b, std::size_t e) {
-        for (std::size_t i = b; i < e; ++i) {
-            tkey[i] = geom.Key(targets.x[i], targets.y[i], targets.z[i]);
-            tidx[i] = std::uint32_t(i);
+    if (nodesOf && nodesOf->NodeCount() == m) {
+        // Grid nodes: a node's coordinate on axis a depends on its index on that axis only (NodePosition),
+        // and so do Key's bits for that axis: one table per axis, combined per node.
+        const UniformGrid& g = *nodesOf;
+        for (int a = 0; a < 3; ++a) {
+            axisKey[a].resize(std::size_t(g.nodes[a]));
+            for (int i = 0; i < g.nodes[a]; ++i) {
+                const int at[3] = {a == 0 ? i : 0, a == 1 ? i : 0, a == 2 ? i : 0};
+                axisKey[a][std::size_t(i)] = geom.AxisKey(a, g.NodePosition(at[0], at[1], at[2])[a]);
+            }
         }
-    });
+        const std::size_t n0 = std::size_t(g.nodes[0]), n1 = std::size_t(g.nodes[1]);
+        ParallelChunks(std::size_t(g.nodes[2]), 1, [&](std::size_t kb, std::size_t ke) {
+            for (std::size_t k = kb; k < ke; ++k)
+                for (std::size_t j = 0; j < n1; ++j) {
+                    const std::uint64_t kz = axisKey[2][k], ky = axisKey[1][j];
+                    const std::size_t row = n0 * (j + n1 * k);
+                    for (std::size_t i = 0; i < n0; ++i) {
+                        const std::uint64_t kx = axisKey[0][i];
+                        const bool out = kx == kOutsideKey || ky == kOutsideKey || kz == kOutsideKey;
+                        tkey[row + i] = out ? kOutsideKey : kx | ky | kz;
+                        tidx[row + i] = std::uint32_t(row + i);
+                    }
+                }
+        });
+    } else {
+        ParallelChunks(m, 4096, [&](std::size_t b, std::size_t e) {
+            for (std::size_t i = b; i < e; ++i) {
+                tkey[i] = geom.Key(targets.x[i], targets.y[i], targets.z[i]);
+                tidx[i] = std::uint32_t(i);
+            }
+        });
+    }
     RadixSortKeys(tkey, tidx, tkeyTmp, tidxTmp, thist, 3 * geom.depth);
     // 2. Blocks: for the first target not yet in a block, the smallest cell of the target pyramid whose
     // remaining targets number at least kBlock (or all that are left) is cut into equal runs of at most

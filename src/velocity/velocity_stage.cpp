@@ -48,9 +48,9 @@ void BuildPicSources(const VortonSet& vortons, const Vec3Array& vpos, VelocityCo
 // Evaluates the field of `src` at targets with the method's evaluator (tree or direct); the tree evaluates
 // only the targets flagged in need (when given).
 void EvaluateAt(const Settings& s, VelocityContext& vc, const SourceSet& src, bool useTree, const Vec3Array& targets,
-                Vec3Array* u, const std::uint8_t* need = nullptr) {
+                Vec3Array* u, const std::uint8_t* need = nullptr, const UniformGrid* nodesOf = nullptr) {
     if (useTree)
-        TreeVelocity(*vc.tree, src, s.theta, targets, u, need);
+        TreeVelocity(*vc.tree, src, s.theta, targets, u, need, nodesOf);
     else
         DirectVelocity(src, targets, u);
 }
@@ -181,7 +181,7 @@ void EvaluateVelocity(const Settings& s, const VortonSet& vortons, const Velocit
         // read any node. (Direct-grid keeps every node: it is the slow reference, and its test reads them all.)
         const std::uint8_t* need =
             tree && !vc.nodesReadAnywhere ? NeededNodes(s, t, haveTracers && ut, vc) : nullptr;
-        EvaluateAt(s, vc, *src, tree, vc.nodePositions, &vc.nodeVelocity, need);
+        EvaluateAt(s, vc, *src, tree, vc.nodePositions, &vc.nodeVelocity, need, &vc.grid);
         vc.hasNodeVelocity = true;
     }
     if (vc.hasNodeVelocity) {
