@@ -23,6 +23,7 @@
 #include <cmath>
 
 #include "core/parallel.h"
+#include "core/simd.h"
 #include "velocity/direct.h"
 #include "velocity/treecode_internal.h"
 
@@ -41,7 +42,49 @@ std::uint64_t Spread3(std::uint64_t v) {
     return v;
 }
 
+// Keys of n <= kKeyBlock points (LeafGeometry::Keys): Key's arithmetic axis by axis over arrays, so that it
+// vectorises (integer results: the same on every ISA). A point outside on some axis is computed with t = 0
+// there (no out-of-range float-to-int conversion) and then replaced by kOutsideKey.
+constexpr std::size_t kKeyBlock = 256;
+struct KeyAxis {
+    float min, inv, hi;
+    int top;
+    bool collapsed;
+};
+VORTON_SIMD_CLONES void KeyBlock(const float* px, const float* py, const float* pz, const KeyAxis* axes,
+                                 std::size_t n, std::uint64_t* __restrict key) {
+    std::uint32_t bad[kKeyBlock];
+    for (std::size_t i = 0; i < n; ++i) {
+        key[i] = 0;
+        bad[i] = 0;
+    }
+    const float* p[3] = {px, py, pz};
+    for (int a = 0; a < 3; ++a) {
+        const KeyAxis ax = axes[a];
+        if (ax.collapsed) continue;
+        const float* __restrict q = p[a];
+        for (std::size_t i = 0; i < n; ++i) {
+            const float t = (q[i] - ax.min) * ax.inv;
+            const bool ok = (t >= -0.5f) & (t <= ax.hi);
+            const float tc = ok ? t : 0.0f;
+            const int ti = int(tc);
+            const int c = std::min(std::max(ti - int(float(ti) > tc), 0), ax.top);
+            key[i] |= Spread3(std::uint64_t(c)) << a;
+            bad[i] |= std::uint32_t(!ok);
+        }
+    }
+    for (std::size_t i = 0; i < n; ++i) key[i] = bad[i] ? kOutsideKey : key[i];
+}
+
 }  // namespace
+
+void LeafGeometry::Keys(const float* x, const float* y, const float* z, std::size_t begin, std::size_t end,
+                        std::uint64_t* key) const {
+    KeyAxis axes[3];
+    for (int a = 0; a < 3; ++a) axes[a] = {min[a], invCell[a], float(cells[a]) + 0.5f, cells[a] - 1, collapsed[a]};
+    for (std::size_t b = begin; b < end; b += kKeyBlock)
+        KeyBlock(x + b, y + b, z + b, axes, std::min(kKeyBlock, end - b), key + b);
+}
 
 void LeafGeometry::Set(const UniformGrid& g) {
     depth = 0;
@@ -276,10 +319,8 @@ void TreeCode::Build(const SourceSet& src, const UniformGrid& grid, LeafMode mod
     key.resize(n);
     idx.resize(n);
     ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
-        for (std::size_t i = b; i < e; ++i) {
-            key[i] = geom.Key(src.x[i], src.y[i], src.z[i]);
-            idx[i] = std::uint32_t(i);
-        }
+        geom.Keys(src.x.data(), src.y.data(), src.z.data(), b, e, key.data());
+        for (std::size_t i = b; i < e; ++i) idx[i] = std::uint32_t(i);
     });
     RadixSortKeys(key, idx, keyTmp, idxTmp, hist, 3 * geom.depth);
     sorted.resize(n);
@@ -291,8 +332,10 @@ void TreeCode::Build(const SourceSet& src, const UniformGrid& grid, LeafMode mod
     });
     inside = std::size_t(std::lower_bound(key.begin(), key.end(), kOutsideKey) - key.begin());
     layers = 0;
-    nodes.clear();
-    if (inside == 0) return;
+    if (inside == 0) {
+        nodes.clear();
+        return;
+    }
 
     // 2. Cells of every layer: runs of equal key >> 3l (the Morton order makes them contiguous).
     std::vector<std::uint64_t>* cur = &layerKey[0];
@@ -327,7 +370,7 @@ void TreeCode::Build(const SourceSet& src, const UniformGrid& grid, LeafMode mod
         layerOffset[l] = total;
         total += layerStart[l].size() - 1;
     }
-    ResizeWithHeadroom(nodes, total);
+    ResizeWithHeadroom(nodes, total);  // every field of every node is written below: no clearing
     ResizeWithHeadroom(payload, total);
     ResizeWithHeadroom(mom, total);
     ResizeWithHeadroom(dipoles, dipole ? total : 0);

@@ -49,6 +49,9 @@ struct LeafGeometry {
     void Set(const UniformGrid& g);
     /// Morton key of the leaf cell holding p; kOutsideKey beyond the grid by over half a cell (or NaN).
     std::uint64_t Key(float px, float py, float pz) const;
+    /// key[i] = Key(x[i], y[i], z[i]) for i in [begin, end), vectorised.
+    void Keys(const float* x, const float* y, const float* z, std::size_t begin, std::size_t end,
+              std::uint64_t* key) const;
     /// Axis a's bits of Key for coordinate p (0 on a collapsed axis), or kOutsideKey.
     std::uint64_t AxisKey(int a, float p) const;
 };

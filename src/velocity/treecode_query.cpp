@@ -247,10 +247,8 @@ void TreeCode::Query(float theta, const Vec3Array& targets, const std::uint8_t* 
         });
     } else {
         ParallelChunks(m, 4096, [&](std::size_t b, std::size_t e) {
-            for (std::size_t i = b; i < e; ++i) {
-                tkey[i] = geom.Key(targets.x[i], targets.y[i], targets.z[i]);
-                tidx[i] = std::uint32_t(i);
-            }
+            geom.Keys(targets.x.data(), targets.y.data(), targets.z.data(), b, e, tkey.data());
+            for (std::size_t i = b; i < e; ++i) tidx[i] = std::uint32_t(i);
         });
     }
     RadixSortKeys(tkey, tidx, tkeyTmp, tidxTmp, thist, 3 * geom.depth);
