@@ -258,10 +258,13 @@ void TreeCode::Query(float theta, const Vec3Array& targets, const std::uint8_t* 
     blockStart.clear();
     for (std::size_t i = 0; i < m;) {
         std::size_t end = m;
+        // The run of level l contains that of level l - 1, so each level's scan resumes where the previous
+        // one stopped (the same runs as rescanning from i + 1, in O(kBlock) per block instead of O(kBlock
+        // depth): this loop is serial).
+        std::size_t e = i + 1;
         if (tkey[i] != kOutsideKey)  // beyond the grid: plain runs of the remaining targets
             for (int l = 0; l <= geom.depth; ++l) {
                 const std::uint64_t k = tkey[i] >> (3 * l);
-                std::size_t e = i + 1;
                 while (e < m && e - i < kBlock && (tkey[e] >> (3 * l)) == k) ++e;
                 if (e - i == kBlock) {  // this cell still holds >= kBlock targets from i: find its end
                     while (e < m && (tkey[e] >> (3 * l)) == k) ++e;
