@@ -206,27 +206,45 @@ void NodeJacobian(const UniformGrid& g, const Vec3Array& field, std::vector<floa
     const std::size_t n = g.NodeCount();
     for (auto& j : jac) j.resize(n);
     const std::vector<float>* comp[3] = {&field.x, &field.y, &field.z};
-    const int nk = g.nodes[2];
+    const int n0 = g.nodes[0], n1 = g.nodes[1], nk = g.nodes[2];
+    const std::size_t step[3] = {1, std::size_t(n0), std::size_t(n0) * std::size_t(n1)};
+    // d/dx_b at node c: (u[hi] - u[lo]) / ((hi - lo) h_b) with lo, hi = c -/+ 1 clamped to the grid, i.e.
+    // the factor 1 / (2 h_b) inside and 1 / (1 h_b) at the faces (the same float expressions), 0 on a
+    // collapsed axis. Rows of nodes along x are contiguous: each difference is one vectorisable row loop.
+    float inner[3], face[3];
+    for (int b = 0; b < 3; ++b) {
+        inner[b] = 1.0f / (2.0f * g.cell[b]);
+        face[b] = 1.0f / (1.0f * g.cell[b]);
+    }
     ParallelChunks(std::size_t(nk), 1, [&](std::size_t kb, std::size_t ke) {
-        for (int k = int(kb); k < int(ke); ++k)
-            for (int j = 0; j < g.nodes[1]; ++j)
-                for (int i = 0; i < g.nodes[0]; ++i) {
-                    const int idx3[3] = {i, j, k};
-                    const std::size_t c = g.Index(i, j, k);
-                    for (int b = 0; b < 3; ++b) {
-                        if (g.Collapsed(b)) {
-                            for (int a = 0; a < 3; ++a) jac[a * 3 + b][c] = 0.0f;
-                            continue;
+        for (std::size_t k = kb; k < ke; ++k)
+            for (int j = 0; j < n1; ++j) {
+                const std::size_t row = step[1] * std::size_t(j) + step[2] * k;
+                const std::size_t rowIndex[3] = {std::size_t(0), std::size_t(j), k};
+                for (int b = 0; b < 3; ++b) {
+                    if (g.Collapsed(b)) {
+                        for (int a = 0; a < 3; ++a) std::fill_n(jac[a * 3 + b].begin() + std::ptrdiff_t(row), n0, 0.0f);
+                        continue;
+                    }
+                    for (int a = 0; a < 3; ++a) {
+                        const float* u = comp[a]->data();
+                        float* __restrict out = jac[a * 3 + b].data() + row;
+                        if (b == 0) {
+                            const float* r = u + row;
+                            out[0] = (r[1] - r[0]) * face[0];
+                            for (int i = 1; i + 1 < n0; ++i) out[i] = (r[i + 1] - r[i - 1]) * inner[0];
+                            out[n0 - 1] = (r[n0 - 1] - r[n0 - 2]) * face[0];
+                        } else {
+                            // Rows below and above on axis b (the row itself at a face).
+                            const std::size_t at = rowIndex[b], top = std::size_t(g.nodes[b]) - 1;
+                            const float* lo = u + row - (at > 0 ? step[b] : 0);
+                            const float* hi = u + row + (at < top ? step[b] : 0);
+                            const float f = at > 0 && at < top ? inner[b] : face[b];
+                            for (int i = 0; i < n0; ++i) out[i] = (hi[i] - lo[i]) * f;
                         }
-                        int lo[3] = {i, j, k}, hi[3] = {i, j, k};
-                        lo[b] = std::max(idx3[b] - 1, 0);
-                        hi[b] = std::min(idx3[b] + 1, g.nodes[b] - 1);
-                        const std::size_t il = g.Index(lo[0], lo[1], lo[2]);
-                        const std::size_t ih = g.Index(hi[0], hi[1], hi[2]);
-                        const float inv = 1.0f / (float(hi[b] - lo[b]) * g.cell[b]);
-                        for (int a = 0; a < 3; ++a) jac[a * 3 + b][c] = ((*comp[a])[ih] - (*comp[a])[il]) * inv;
                     }
                 }
+            }
     });
 }
 
