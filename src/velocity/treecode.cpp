@@ -292,6 +292,11 @@ void TreeCode::Finish(std::size_t g) {
     n.size2 = float(side * side);
     // Rounded up so that the float test in the walk never accepts a target inside the sphere of the box.
     n.bmax2 = float(r2 * (1.0 + 1e-5));
+    geometry[0][g] = n.cx;
+    geometry[1][g] = n.cy;
+    geometry[2][g] = n.cz;
+    geometry[3][g] = n.size2;
+    geometry[4][g] = n.bmax2;
     if (dipole) {
         TreeDipole& d = dipoles[g];
         d.cx = p.x;
@@ -374,6 +379,11 @@ void TreeCode::Build(const SourceSet& src, const UniformGrid& grid, LeafMode mod
     ResizeWithHeadroom(payload, total);
     ResizeWithHeadroom(mom, total);
     ResizeWithHeadroom(dipoles, dipole ? total : 0);
+    // The walk's copy of the geometry by field, padded with zeros for its 8-wide loads of sibling runs.
+    for (std::vector<float>& f : geometry) {
+        ResizeWithHeadroom(f, total + kGeometryPad);
+        std::fill(f.begin() + std::ptrdiff_t(total), f.end(), 0.0f);
+    }
 
     // 3. Bottom-up reduction, each layer in parallel over fixed chunks of cells.
     {

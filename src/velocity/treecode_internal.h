@@ -86,6 +86,9 @@ public:
     std::vector<TreeNode> nodes;      ///< All layers, root first; children contiguous in the layer below.
     std::vector<TreeSource> payload;  ///< Supervorton of each node (the source itself for one-source cells).
     std::vector<TreeDipole> dipoles;  ///< Dipole form of each node (when `dipole`).
+    /// nodes' cx, cy, cz, size2, bmax2 as five arrays (+ kGeometryPad zeros): the walk tests 8 siblings at once.
+    std::vector<float> geometry[5];
+    static constexpr std::size_t kGeometryPad = 8;
     int layers = 0;
 
     // Build scratch.
@@ -119,6 +122,8 @@ private:
     /// The interaction lists (s.mono, s.dip) of the block of m targets p*.
     void WalkBlock(TreeScratch& s, const float* px, const float* py, const float* pz, std::size_t m, float theta2,
                    bool original) const;
+    /// acc[k] = 1 when cell g + k passes the opening criterion (size < theta d, bmax < d) for the box lo..hi.
+    void Accepted8(std::uint32_t g, const float lo[3], const float hi[3], float theta2, std::int32_t* acc) const;
     /// WalkBlock for supervorton leaves without dipoles (the default), branch-free.
     void WalkSuper(TreeScratch& s, const float lo[3], const float hi[3], float theta2) const;
     /// The lists of s summed at the m targets p* (padded to whole SIMD blocks) into o*.

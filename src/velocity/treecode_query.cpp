@@ -158,6 +158,24 @@ void TreeCode::WalkBlock(TreeScratch& s, const float* px, const float* py, const
 // the entry written unconditionally (kept or overwritten), so the walk does not stall on mispredicted
 // acceptance tests; the decisions and their order are those of the general walk (same lists, same bits).
 // s.mono's size serves as its capacity here (never shrunk: no re-initialisation per block).
+// The acceptance test of cells g .. g + 7 into acc[k] (lanes beyond the cells read padding): the scalar
+// test lane by lane over the field arrays, which the compiler vectorises (same operations, same decisions).
+void TreeCode::Accepted8(std::uint32_t g, const float lo[3], const float hi[3], float theta2,
+                         std::int32_t* __restrict acc) const {
+    const float* __restrict cx = geometry[0].data() + g;
+    const float* __restrict cy = geometry[1].data() + g;
+    const float* __restrict cz = geometry[2].data() + g;
+    const float* __restrict size2 = geometry[3].data() + g;
+    const float* __restrict bmax2 = geometry[4].data() + g;
+    for (int k = 0; k < 8; ++k) {
+        const float e0 = std::max(std::max(lo[0] - cx[k], cx[k] - hi[0]), 0.0f);
+        const float e1 = std::max(std::max(lo[1] - cy[k], cy[k] - hi[1]), 0.0f);
+        const float e2 = std::max(std::max(lo[2] - cz[k], cz[k] - hi[2]), 0.0f);
+        const float d2 = e0 * e0 + e1 * e1 + e2 * e2;
+        acc[k] = std::int32_t(size2[k] < theta2 * d2) & std::int32_t(bmax2[k] < d2);
+    }
+}
+
 void TreeCode::WalkSuper(TreeScratch& s, const float lo[3], const float hi[3], float theta2) const {
     std::vector<TreeSource>& L = s.mono;
     std::vector<std::uint32_t>& stack = s.stack;
@@ -165,27 +183,39 @@ void TreeCode::WalkSuper(TreeScratch& s, const float lo[3], const float hi[3], f
     auto room = [](auto& v, std::size_t need) {  // to the reserved capacity first (no allocation)
         if (need > v.size()) v.resize(std::max(std::max(2 * v.size(), need), v.capacity()));
     };
-    auto visit = [&](std::uint32_t g) {
+    // Whether cell g is taken whole (one source, accepted, or a leaf) rather than opened.
+    auto take = [&](std::uint32_t g) {
         const TreeNode& c = nodes[g];
         const float e0 = std::max(std::max(lo[0] - c.cx, c.cx - hi[0]), 0.0f);
         const float e1 = std::max(std::max(lo[1] - c.cy, c.cy - hi[1]), 0.0f);
         const float e2 = std::max(std::max(lo[2] - c.cz, c.cz - hi[2]), 0.0f);
         const float d2 = e0 * e0 + e1 * e1 + e2 * e2;
-        const bool take = (c.Count() == 1) | ((c.size2 < theta2 * d2) & (c.bmax2 < d2)) | (c.Kids() == 0);
-        __builtin_prefetch(&nodes[c.first]);  // read when this cell is popped (if opened; harmless if not)
+        return (c.Count() == 1) | ((c.size2 < theta2 * d2) & (c.bmax2 < d2)) | (c.Kids() == 0);
+    };
+    // Appends g to the list or the stack (the slot of the other is written and not kept).
+    auto place = [&](std::uint32_t g, bool whole) {
+        __builtin_prefetch(&nodes[nodes[g].first]);  // read when this cell is popped (if opened)
         L[n] = payload[g];
-        n += take;
+        n += whole;
         stack[top] = g;
-        top += !take;
+        top += !whole;
     };
     room(L, 1);
     room(stack, 1);
-    visit(0);
+    place(0, take(0));
     while (top > 0) {
         const TreeNode& c = nodes[stack[--top]];
         room(L, n + 8);
         room(stack, top + 8);
-        for (std::uint32_t ch = c.first, end = c.first + c.Kids(); ch < end; ++ch) visit(ch);
+        // The children (contiguous; at most 8: runs of equal key >> 3 in the layer below) tested 8 lanes at
+        // once, then appended in child order.
+        const std::uint32_t first = c.first, kids = c.Kids();
+        std::int32_t acc[8];
+        Accepted8(first, lo, hi, theta2, acc);
+        for (std::uint32_t k = 0; k < kids; ++k) {
+            const TreeNode& ch = nodes[first + k];
+            place(first + k, (acc[k] != 0) | (ch.Count() == 1) | (ch.Kids() == 0));
+        }
     }
     // Outliers of the grid fit: always summed directly.
     const std::size_t outliers = sorted.size() - inside;
