@@ -190,7 +190,7 @@ void TreeCode::WalkSuper(TreeScratch& s, const float lo[3], const float hi[3], f
         const float e1 = std::max(std::max(lo[1] - c.cy, c.cy - hi[1]), 0.0f);
         const float e2 = std::max(std::max(lo[2] - c.cz, c.cz - hi[2]), 0.0f);
         const float d2 = e0 * e0 + e1 * e1 + e2 * e2;
-        return (c.Count() == 1) | ((c.size2 < theta2 * d2) & (c.bmax2 < d2)) | (c.Kids() == 0);
+        return c.Count() == 1 || (c.size2 < theta2 * d2 && c.bmax2 < d2) || c.Kids() == 0;
     };
     // Appends g to the list or the stack (the slot of the other is written and not kept).
     auto place = [&](std::uint32_t g, bool whole) {
@@ -214,7 +214,7 @@ void TreeCode::WalkSuper(TreeScratch& s, const float lo[3], const float hi[3], f
         Accepted8(first, lo, hi, theta2, acc);
         for (std::uint32_t k = 0; k < kids; ++k) {
             const TreeNode& ch = nodes[first + k];
-            place(first + k, (acc[k] != 0) | (ch.Count() == 1) | (ch.Kids() == 0));
+            place(first + k, (acc[k] | int(ch.Count() == 1) | int(ch.Kids() == 0)) != 0);
         }
     }
     // Outliers of the grid fit: always summed directly.
