@@ -139,7 +139,7 @@ void TreeCode::WalkBlock(TreeScratch& s, const float* px, const float* py, const
         }
     };
     s.stack.clear();
-    visit(0);
+    if (!nodes.empty()) visit(0);  // no nodes: every source is an outlier (summed below)
     while (!s.stack.empty()) {
         const TreeNode& c = nodes[s.stack.back()];
         s.stack.pop_back();
@@ -153,11 +153,6 @@ void TreeCode::WalkBlock(TreeScratch& s, const float* px, const float* py, const
     s.statOrig += originals;
 }
 
-// The reference configuration (supervorton leaves, no dipole terms): every cell visited is either taken as
-// its supervorton (one source, accepted, or a leaf) or opened. The decision is made without branches and
-// the entry written unconditionally (kept or overwritten), so the walk does not stall on mispredicted
-// acceptance tests; the decisions and their order are those of the general walk (same lists, same bits).
-// s.mono's size serves as its capacity here (never shrunk: no re-initialisation per block).
 // The acceptance test of cells g .. g + 7 into acc[k] (lanes beyond the cells read padding): the scalar
 // test lane by lane over the field arrays, which the compiler vectorises (same operations, same decisions).
 void TreeCode::Accepted8(std::uint32_t g, const float lo[3], const float hi[3], float theta2,
@@ -176,6 +171,11 @@ void TreeCode::Accepted8(std::uint32_t g, const float lo[3], const float hi[3], 
     }
 }
 
+// The reference configuration (supervorton leaves, no dipole terms): every cell visited is either taken as
+// its supervorton (one source, accepted, or a leaf) or opened. The children of an opened cell are tested 8 at
+// once (Accepted8) and each entry written unconditionally (kept or overwritten), without branches on the
+// acceptance tests; the decisions and their order are those of the general walk (same lists, same bits).
+// s.mono's size serves as its capacity here (never shrunk: no re-initialisation per block).
 void TreeCode::WalkSuper(TreeScratch& s, const float lo[3], const float hi[3], float theta2) const {
     std::vector<TreeSource>& L = s.mono;
     std::vector<std::uint32_t>& stack = s.stack;
@@ -202,7 +202,7 @@ void TreeCode::WalkSuper(TreeScratch& s, const float lo[3], const float hi[3], f
     };
     room(L, 1);
     room(stack, 1);
-    place(0, take(0));
+    if (!nodes.empty()) place(0, take(0));  // no nodes: every source is an outlier (summed below)
     while (top > 0) {
         const TreeNode& c = nodes[stack[--top]];
         room(L, n + 8);

@@ -255,6 +255,22 @@ TEST(TreeCode, OutlierSourcesOutsideTheGridAreSummedExactly) {
     EXPECT_LE(RelRms(Tree(s, LeafMode::Super, 0.0f, s.pos), Reference(s.src, s.pos)), 1e-5);
 }
 
+TEST(TreeCode, EverySourceAnOutlierIsDirectSummation) {
+    // A grid that holds none of the sources: the pyramid is empty and every source is summed directly, in
+    // both walks (the default and original leaves): float round-off of the order only, bound 1e-5.
+    const TreeSetup s = MakeTreeSetup(test::StandardRing(500), 2.0f);
+    UniformGrid far = s.grid;
+    far.min = far.min + Vec3{1000.0f, 0.0f, 0.0f};
+    ASSERT_FALSE(far.Contains(s.pos.get(0)));
+    for (LeafMode leaf : {LeafMode::Super, LeafMode::Original}) {
+        auto tree = CreateTreeCode();
+        BuildTree(*tree, s.src, far, leaf);
+        Vec3Array u;
+        TreeVelocity(*tree, s.src, 0.5f, s.pos, &u);
+        EXPECT_LE(RelRms(u, Reference(s.src, s.pos)), 1e-5) << ToString(leaf);
+    }
+}
+
 TEST(TreeCode, PlanarSourcesOnACollapsedAxis) {
     // A vortex sheet in z = 0: the grid collapses z, the pyramid halves x and y only. On the sheet the
     // velocity is a near-cancelling sum, so the relative error at theta 0.5 is larger than for the ring
