@@ -5,8 +5,11 @@
 #include "grid/node_mask.h"
 
 #include <algorithm>
+#include <cstdint>
+#include <stdexcept>
 
 #include "core/parallel.h"
+#include "core/simd.h"
 
 namespace vorton::detail {
 
@@ -26,22 +29,49 @@ void NodeMask::Reset(const UniformGrid& g) {
     });
 }
 
+namespace {
+
+constexpr std::size_t kMarkChunk = 4096;
+
+struct CellAxis {
+    float min, cell, top;
+    std::uint32_t stride;
+    bool collapsed;
+};
+
+// Stencil cell index of n <= kMarkChunk points: exactly StencilAt's lower node per axis (a NaN coordinate gives
+// node 0, as there), axis by axis over arrays so that the divisions vectorise.
+VORTON_SIMD_CLONES void StencilCells(const float* px, const float* py, const float* pz, std::size_t n,
+                                     const CellAxis* axes, std::uint32_t* __restrict cell) {
+    for (std::size_t i = 0; i < n; ++i) cell[i] = 0;
+    const float* p[3] = {px, py, pz};
+    for (int a = 0; a < 3; ++a) {
+        const CellAxis ax = axes[a];
+        if (ax.collapsed) continue;
+        const float* __restrict q = p[a];
+        for (std::size_t i = 0; i < n; ++i)
+            cell[i] += std::uint32_t(StencilNode((q[i] - ax.min) / ax.cell, ax.top)) * ax.stride;
+    }
+}
+
+}  // namespace
+
 void NodeMask::Mark(const Vec3Array& p, bool jacobian) {
     const UniformGrid& g = mGrid;
     const std::uint8_t bit = jacobian ? 3 : 1;
-    const std::size_t stride[3] = {1, std::size_t(mCells[0]), std::size_t(mCells[0]) * std::size_t(mCells[1])};
-    const std::vector<float>* coord[3] = {&p.x, &p.y, &p.z};
-    ParallelChunks(p.size(), 4096, [&](std::size_t b, std::size_t e) {
-        for (std::size_t i = b; i < e; ++i) {
-            std::size_t cell = 0;
-            for (int a = 0; a < 3; ++a) {
-                if (g.Collapsed(a)) continue;
-                // Exactly StencilAt's lower node (a NaN coordinate gives node 0, as there).
-                const float t = ((*coord[a])[i] - g.min[a]) / g.cell[a];
-                cell += std::size_t(StencilNode(t, float(g.nodes[a] - 2))) * stride[a];
-            }
+    if (mCellCount > std::size_t(UINT32_MAX)) throw std::length_error("NodeMask: more than 2^32 cells");
+    CellAxis axes[3];
+    std::uint32_t stride = 1;
+    for (int a = 0; a < 3; ++a) {
+        axes[a] = {g.min[a], g.cell[a], float(g.nodes[a] - 2), stride, g.Collapsed(a)};
+        stride *= std::uint32_t(mCells[a]);
+    }
+    ParallelChunks(p.size(), kMarkChunk, [&](std::size_t b, std::size_t e) {
+        std::uint32_t cell[kMarkChunk];
+        StencilCells(p.x.data() + b, p.y.data() + b, p.z.data() + b, e - b, axes, cell);
+        for (std::size_t i = 0; i < e - b; ++i) {
             // Read first: a cell already marked (most, in a dense region) costs no atomic read-modify-write.
-            std::atomic<std::uint8_t>& f = mCellFlags[cell];
+            std::atomic<std::uint8_t>& f = mCellFlags[cell[i]];
             if ((f.load(std::memory_order_relaxed) & bit) != bit) f.fetch_or(bit, std::memory_order_relaxed);
         }
     });

@@ -60,6 +60,9 @@ void EvaluateAt(const Settings& s, VelocityContext& vc, const SourceSet& src, bo
 // (at the vortons' positions: both run after the step's first evaluation, whose targets those are), and the
 // tracers' stencils when they are sampled.
 const std::uint8_t* NeededNodes(const Settings& s, const VelocityTargets& t, bool tracers, VelocityContext& vc) {
+    // Tracers this dense (the reference load: 256 per node) read nearly every node: marking them would cost
+    // more than the nodes it could skip, so every node is evaluated (the same bits either way).
+    if (tracers && t.tracers->size() >= 4 * vc.grid.NodeCount()) return nullptr;
     const bool jacobian = s.stretching || s.relaxation > 0.0f;
     const bool vortonsSample = IsGridMethod(s.velocityMethod);
     vc.nodeMask.Reset(vc.grid);
