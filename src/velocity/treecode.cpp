@@ -23,6 +23,7 @@
 #include <cmath>
 
 #include "core/parallel.h"
+#include "core/simd.h"
 #include "velocity/direct.h"
 #include "velocity/treecode_internal.h"
 
@@ -41,7 +42,49 @@ std::uint64_t Spread3(std::uint64_t v) {
     return v;
 }
 
+// Keys of n <= kKeyBlock points (LeafGeometry::Keys): Key's arithmetic axis by axis over arrays, so that it
+// vectorises (integer results: the same on every ISA). A point outside on some axis is computed with t = 0
+// there (no out-of-range float-to-int conversion) and then replaced by kOutsideKey.
+constexpr std::size_t kKeyBlock = 256;
+struct KeyAxis {
+    float min, inv, hi;
+    int top;
+    bool collapsed;
+};
+VORTON_SIMD_CLONES void KeyBlock(const float* px, const float* py, const float* pz, const KeyAxis* axes,
+                                 std::size_t n, std::uint64_t* __restrict key) {
+    std::uint32_t bad[kKeyBlock];
+    for (std::size_t i = 0; i < n; ++i) {
+        key[i] = 0;
+        bad[i] = 0;
+    }
+    const float* p[3] = {px, py, pz};
+    for (int a = 0; a < 3; ++a) {
+        const KeyAxis ax = axes[a];
+        if (ax.collapsed) continue;
+        const float* __restrict q = p[a];
+        for (std::size_t i = 0; i < n; ++i) {
+            const float t = (q[i] - ax.min) * ax.inv;
+            const bool ok = (t >= -0.5f) & (t <= ax.hi);
+            const float tc = ok ? t : 0.0f;
+            const int ti = int(tc);
+            const int c = std::min(std::max(ti - int(float(ti) > tc), 0), ax.top);
+            key[i] |= Spread3(std::uint64_t(c)) << a;
+            bad[i] |= std::uint32_t(!ok);
+        }
+    }
+    for (std::size_t i = 0; i < n; ++i) key[i] = bad[i] ? kOutsideKey : key[i];
+}
+
 }  // namespace
+
+void LeafGeometry::Keys(const float* x, const float* y, const float* z, std::size_t begin, std::size_t end,
+                        std::uint64_t* key) const {
+    KeyAxis axes[3];
+    for (int a = 0; a < 3; ++a) axes[a] = {min[a], invCell[a], float(cells[a]) + 0.5f, cells[a] - 1, collapsed[a]};
+    for (std::size_t b = begin; b < end; b += kKeyBlock)
+        KeyBlock(x + b, y + b, z + b, axes, std::min(kKeyBlock, end - b), key + b);
+}
 
 void LeafGeometry::Set(const UniformGrid& g) {
     depth = 0;
@@ -54,19 +97,25 @@ void LeafGeometry::Set(const UniformGrid& g) {
     }
 }
 
+std::uint64_t LeafGeometry::AxisKey(int a, float p) const {
+    if (collapsed[a]) return 0;  // a collapsed axis has one layer of cells: every coordinate belongs
+    const float t = (p - min[a]) * invCell[a];
+    // Within half a cell outside the grid: clamped into the boundary cell (cell boxes come from the
+    // sources themselves, so this only loosens nothing); further out, or NaN: an outlier.
+    if (!(t >= -0.5f && t <= float(cells[a]) + 0.5f)) return kOutsideKey;
+    // floor(t) without the libm call (t is finite and small here): truncate, then step down below 0.
+    const int ti = int(t);
+    const int i = std::clamp(ti - int(float(ti) > t), 0, cells[a] - 1);
+    return Spread3(std::uint64_t(i)) << a;
+}
+
 std::uint64_t LeafGeometry::Key(float px, float py, float pz) const {
     const float p[3] = {px, py, pz};
     std::uint64_t key = 0;
     for (int a = 0; a < 3; ++a) {
-        if (collapsed[a]) continue;  // a collapsed axis has one layer of cells: every coordinate belongs
-        const float t = (p[a] - min[a]) * invCell[a];
-        // Within half a cell outside the grid: clamped into the boundary cell (cell boxes come from the
-        // sources themselves, so this only loosens nothing); further out, or NaN: an outlier.
-        if (!(t >= -0.5f && t <= float(cells[a]) + 0.5f)) return kOutsideKey;
-        // floor(t) without the libm call (t is finite and small here): truncate, then step down below 0.
-        const int ti = int(t);
-        const int i = std::clamp(ti - int(float(ti) > t), 0, cells[a] - 1);
-        key |= Spread3(std::uint64_t(i)) << a;
+        const std::uint64_t k = AxisKey(a, p[a]);
+        if (k == kOutsideKey) return kOutsideKey;
+        key |= k;
     }
     return key;
 }
@@ -243,6 +292,11 @@ void TreeCode::Finish(std::size_t g) {
     n.size2 = float(side * side);
     // Rounded up so that the float test in the walk never accepts a target inside the sphere of the box.
     n.bmax2 = float(r2 * (1.0 + 1e-5));
+    geometry[0][g] = n.cx;
+    geometry[1][g] = n.cy;
+    geometry[2][g] = n.cz;
+    geometry[3][g] = n.size2;
+    geometry[4][g] = n.bmax2;
     if (dipole) {
         TreeDipole& d = dipoles[g];
         d.cx = p.x;
@@ -270,10 +324,8 @@ void TreeCode::Build(const SourceSet& src, const UniformGrid& grid, LeafMode mod
     key.resize(n);
     idx.resize(n);
     ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
-        for (std::size_t i = b; i < e; ++i) {
-            key[i] = geom.Key(src.x[i], src.y[i], src.z[i]);
-            idx[i] = std::uint32_t(i);
-        }
+        geom.Keys(src.x.data(), src.y.data(), src.z.data(), b, e, key.data());
+        for (std::size_t i = b; i < e; ++i) idx[i] = std::uint32_t(i);
     });
     RadixSortKeys(key, idx, keyTmp, idxTmp, hist, 3 * geom.depth);
     sorted.resize(n);
@@ -285,8 +337,10 @@ void TreeCode::Build(const SourceSet& src, const UniformGrid& grid, LeafMode mod
     });
     inside = std::size_t(std::lower_bound(key.begin(), key.end(), kOutsideKey) - key.begin());
     layers = 0;
-    nodes.clear();
-    if (inside == 0) return;
+    if (inside == 0) {
+        nodes.clear();
+        return;
+    }
 
     // 2. Cells of every layer: runs of equal key >> 3l (the Morton order makes them contiguous).
     std::vector<std::uint64_t>* cur = &layerKey[0];
@@ -321,10 +375,15 @@ void TreeCode::Build(const SourceSet& src, const UniformGrid& grid, LeafMode mod
         layerOffset[l] = total;
         total += layerStart[l].size() - 1;
     }
-    ResizeWithHeadroom(nodes, total);
+    ResizeWithHeadroom(nodes, total);  // every field of every node is written below: no clearing
     ResizeWithHeadroom(payload, total);
     ResizeWithHeadroom(mom, total);
     ResizeWithHeadroom(dipoles, dipole ? total : 0);
+    // The walk's copy of the geometry by field, padded with zeros for its 8-wide loads of sibling runs.
+    for (std::vector<float>& f : geometry) {
+        ResizeWithHeadroom(f, total + kGeometryPad);
+        std::fill(f.begin() + std::ptrdiff_t(total), f.end(), 0.0f);
+    }
 
     // 3. Bottom-up reduction, each layer in parallel over fixed chunks of cells.
     {
@@ -354,12 +413,13 @@ void BuildTree(TreeCode& tree, const SourceSet& src, const UniformGrid& grid, Le
     tree.Build(src, grid, leaf);
 }
 
-void TreeVelocity(const TreeCode& tree, const SourceSet& src, float theta, const Vec3Array& targets, Vec3Array* u) {
+void TreeVelocity(const TreeCode& tree, const SourceSet& src, float theta, const Vec3Array& targets, Vec3Array* u,
+                  const std::uint8_t* need, const UniformGrid* nodesOf) {
     if (src.size() != tree.sourceCount) {  // Defensive: the tree belongs to another source set.
         DirectVelocity(src, targets, u);
         return;
     }
-    tree.Query(theta, targets, u);
+    tree.Query(theta, targets, need, nodesOf, u);
 }
 
 TreeStats GetTreeStats(const TreeCode& tree) {

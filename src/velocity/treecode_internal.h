@@ -49,6 +49,11 @@ struct LeafGeometry {
     void Set(const UniformGrid& g);
     /// Morton key of the leaf cell holding p; kOutsideKey beyond the grid by over half a cell (or NaN).
     std::uint64_t Key(float px, float py, float pz) const;
+    /// key[i] = Key(x[i], y[i], z[i]) for i in [begin, end), vectorised.
+    void Keys(const float* x, const float* y, const float* z, std::size_t begin, std::size_t end,
+              std::uint64_t* key) const;
+    /// Axis a's bits of Key for coordinate p (0 on a collapsed axis), or kOutsideKey.
+    std::uint64_t AxisKey(int a, float p) const;
 };
 
 /// Stable parallel LSD radix sort of (key, index) by key (keys < 2^bits or kOutsideKey, which sorts last).
@@ -63,7 +68,8 @@ struct TreeMoments {
 
 /// Per-thread gather lists of one target block (capacity kept across blocks and calls).
 struct TreeScratch {
-    std::vector<TreeSource> mono;  ///< Supervortons and original vortons.
+    std::vector<TreeSource> mono;  ///< Supervortons and original vortons: the first monoCount entries.
+    std::size_t monoCount = 0;
     std::vector<TreeDipole> dip;   ///< Dipole-corrected supervortons.
     std::vector<std::uint32_t> stack;
     std::uint64_t statMono = 0, statDip = 0, statOrig = 0;
@@ -80,6 +86,9 @@ public:
     std::vector<TreeNode> nodes;      ///< All layers, root first; children contiguous in the layer below.
     std::vector<TreeSource> payload;  ///< Supervorton of each node (the source itself for one-source cells).
     std::vector<TreeDipole> dipoles;  ///< Dipole form of each node (when `dipole`).
+    /// nodes' cx, cy, cz, size2, bmax2 as five arrays (+ kGeometryPad zeros): the walk tests 8 siblings at once.
+    std::vector<float> geometry[5];
+    static constexpr std::size_t kGeometryPad = 8;
     int layers = 0;
 
     // Build scratch.
@@ -93,6 +102,7 @@ public:
     // Query scratch (TreeVelocity is not reentrant on one tree).
     mutable std::vector<std::uint64_t> tkey, tkeyTmp;
     mutable std::vector<std::uint32_t> tidx, tidxTmp, thist, blockStart;
+    mutable std::vector<std::uint64_t> axisKey[3];  ///< Per-axis key bits of grid nodes (Query with nodesOf).
     /// One scratch per slot of the calling arena (this_task_arena::current_thread_index), created and
     /// reserved serially before the walk to the largest list any block needed so far: a warm query allocates
     /// nothing whichever thread happens to take the block that needs the most (the high-water mark is a
@@ -102,14 +112,23 @@ public:
     mutable TreeStats stats;
 
     void Build(const SourceSet& src, const UniformGrid& grid, LeafMode mode);
-    void Query(float theta, const Vec3Array& targets, Vec3Array* u) const;
+    void Query(float theta, const Vec3Array& targets, const std::uint8_t* need, const UniformGrid* nodesOf,
+               Vec3Array* u) const;
 
 private:
     void ReduceLeaf(std::size_t g, std::uint32_t b, std::uint32_t e);
     void ReduceParent(std::size_t g);
     void Finish(std::size_t g);
+    /// The interaction lists (s.mono, s.dip) of the block of m targets p*.
     void WalkBlock(TreeScratch& s, const float* px, const float* py, const float* pz, std::size_t m, float theta2,
-                   bool original, float* ox, float* oy, float* oz) const;
+                   bool original) const;
+    /// acc[k] = 1 when cell g + k passes the opening criterion (size < theta d, bmax < d) for the box lo..hi.
+    void Accepted8(std::uint32_t g, const float lo[3], const float hi[3], float theta2, std::int32_t* acc) const;
+    /// WalkBlock for supervorton leaves without dipoles (the default), branch-free.
+    void WalkSuper(TreeScratch& s, const float lo[3], const float hi[3], float theta2) const;
+    /// The lists of s summed at the m targets p* (padded to whole SIMD blocks) into o*.
+    void SumBlock(const TreeScratch& s, const float* px, const float* py, const float* pz, std::size_t m, float* ox,
+                  float* oy, float* oz) const;
 };
 
 }  // namespace vorton::detail

@@ -36,6 +36,7 @@ namespace {
 
 constexpr std::size_t kBlock = 128;      // Targets per block (a multiple of the 16 SIMD lanes); measured best
                                          // of 32..256 on the ring (walk cost vs list length).
+static_assert(kBlock <= 256, "block lanes are indexed by std::uint8_t");
 constexpr std::uint32_t kDirectMax = 8;  // Original leaves: cells with this few sources are not opened.
 constexpr int kLanes = kKernelLanes;
 
@@ -84,7 +85,7 @@ VORTON_SIMD_CLONES void DipoleBlock16(
 }  // namespace
 
 void TreeCode::WalkBlock(TreeScratch& s, const float* px, const float* py, const float* pz, std::size_t m,
-                         float theta2, bool original, float* ox, float* oy, float* oz) const {
+                         float theta2, bool original) const {
     // Box of the block's targets.
     float lo[3] = {px[0], py[0], pz[0]}, hi[3] = {px[0], py[0], pz[0]};
     for (std::size_t k = 1; k < m; ++k) {
@@ -97,8 +98,12 @@ void TreeCode::WalkBlock(TreeScratch& s, const float* px, const float* py, const
     }
     std::vector<TreeSource>& L = s.mono;
     std::vector<TreeDipole>& D = s.dip;
-    L.clear();
     D.clear();
+    if (!dipole && !original) {
+        WalkSuper(s, lo, hi, theta2);
+        return;
+    }
+    L.clear();
     std::size_t originals = 0;
     auto pushSources = [&](std::uint32_t b, std::uint32_t count) {
         L.insert(L.end(), sorted.begin() + b, sorted.begin() + b + count);
@@ -134,7 +139,7 @@ void TreeCode::WalkBlock(TreeScratch& s, const float* px, const float* py, const
         }
     };
     s.stack.clear();
-    visit(0);
+    if (!nodes.empty()) visit(0);  // no nodes: every source is an outlier (summed below)
     while (!s.stack.empty()) {
         const TreeNode& c = nodes[s.stack.back()];
         s.stack.pop_back();
@@ -142,17 +147,98 @@ void TreeCode::WalkBlock(TreeScratch& s, const float* px, const float* py, const
     }
     // Outliers of the grid fit: always summed directly.
     if (inside < sorted.size()) pushSources(std::uint32_t(inside), std::uint32_t(sorted.size() - inside));
-
-    for (std::size_t k0 = 0; k0 < m; k0 += kLanes) {
-        MonoBlock16(L.data(), L.size(), px + k0, py + k0, pz + k0, ox + k0, oy + k0, oz + k0);
-        if (!D.empty()) DipoleBlock16(D.data(), D.size(), px + k0, py + k0, pz + k0, ox + k0, oy + k0, oz + k0);
-    }
+    s.monoCount = L.size();
     s.statMono += L.size();
     s.statDip += D.size();
     s.statOrig += originals;
 }
 
-void TreeCode::Query(float theta, const Vec3Array& targets, Vec3Array* u) const {
+// The acceptance test of cells g .. g + 7 into acc[k] (lanes beyond the cells read padding): the scalar
+// test lane by lane over the field arrays, which the compiler vectorises (same operations, same decisions).
+void TreeCode::Accepted8(std::uint32_t g, const float lo[3], const float hi[3], float theta2,
+                         std::int32_t* __restrict acc) const {
+    const float* __restrict cx = geometry[0].data() + g;
+    const float* __restrict cy = geometry[1].data() + g;
+    const float* __restrict cz = geometry[2].data() + g;
+    const float* __restrict size2 = geometry[3].data() + g;
+    const float* __restrict bmax2 = geometry[4].data() + g;
+    for (int k = 0; k < 8; ++k) {
+        const float e0 = std::max(std::max(lo[0] - cx[k], cx[k] - hi[0]), 0.0f);
+        const float e1 = std::max(std::max(lo[1] - cy[k], cy[k] - hi[1]), 0.0f);
+        const float e2 = std::max(std::max(lo[2] - cz[k], cz[k] - hi[2]), 0.0f);
+        const float d2 = e0 * e0 + e1 * e1 + e2 * e2;
+        acc[k] = std::int32_t(size2[k] < theta2 * d2) & std::int32_t(bmax2[k] < d2);
+    }
+}
+
+// The reference configuration (supervorton leaves, no dipole terms): every cell visited is either taken as
+// its supervorton (one source, accepted, or a leaf) or opened. The children of an opened cell are tested 8 at
+// once (Accepted8) and each entry written unconditionally (kept or overwritten), without branches on the
+// acceptance tests; the decisions and their order are those of the general walk (same lists, same bits).
+// s.mono's size serves as its capacity here (never shrunk: no re-initialisation per block).
+void TreeCode::WalkSuper(TreeScratch& s, const float lo[3], const float hi[3], float theta2) const {
+    std::vector<TreeSource>& L = s.mono;
+    std::vector<std::uint32_t>& stack = s.stack;
+    std::size_t n = 0, top = 0;
+    auto room = [](auto& v, std::size_t need) {  // to the reserved capacity first (no allocation)
+        if (need > v.size()) v.resize(std::max(std::max(2 * v.size(), need), v.capacity()));
+    };
+    // Whether cell g is taken whole (one source, accepted, or a leaf) rather than opened.
+    auto take = [&](std::uint32_t g) {
+        const TreeNode& c = nodes[g];
+        const float e0 = std::max(std::max(lo[0] - c.cx, c.cx - hi[0]), 0.0f);
+        const float e1 = std::max(std::max(lo[1] - c.cy, c.cy - hi[1]), 0.0f);
+        const float e2 = std::max(std::max(lo[2] - c.cz, c.cz - hi[2]), 0.0f);
+        const float d2 = e0 * e0 + e1 * e1 + e2 * e2;
+        return c.Count() == 1 || (c.size2 < theta2 * d2 && c.bmax2 < d2) || c.Kids() == 0;
+    };
+    // Appends g to the list or the stack (the slot of the other is written and not kept).
+    auto place = [&](std::uint32_t g, bool whole) {
+        __builtin_prefetch(&nodes[nodes[g].first]);  // read when this cell is popped (if opened)
+        L[n] = payload[g];
+        n += whole;
+        stack[top] = g;
+        top += !whole;
+    };
+    room(L, 1);
+    room(stack, 1);
+    if (!nodes.empty()) place(0, take(0));  // no nodes: every source is an outlier (summed below)
+    while (top > 0) {
+        const TreeNode& c = nodes[stack[--top]];
+        room(L, n + 8);
+        room(stack, top + 8);
+        // The children (contiguous; at most 8: runs of equal key >> 3 in the layer below) tested 8 lanes at
+        // once, then appended in child order.
+        const std::uint32_t first = c.first, kids = c.Kids();
+        std::int32_t acc[8];
+        Accepted8(first, lo, hi, theta2, acc);
+        for (std::uint32_t k = 0; k < kids; ++k) {
+            const TreeNode& ch = nodes[first + k];
+            place(first + k, (acc[k] | int(ch.Count() == 1) | int(ch.Kids() == 0)) != 0);
+        }
+    }
+    // Outliers of the grid fit: always summed directly.
+    const std::size_t outliers = sorted.size() - inside;
+    room(L, n + outliers);
+    std::copy(sorted.begin() + std::ptrdiff_t(inside), sorted.end(), L.begin() + std::ptrdiff_t(n));
+    n += outliers;
+    s.monoCount = n;
+    s.statMono += n;
+    s.statOrig += outliers;
+}
+
+void TreeCode::SumBlock(const TreeScratch& s, const float* px, const float* py, const float* pz, std::size_t m,
+                        float* ox, float* oy, float* oz) const {
+    const std::vector<TreeSource>& L = s.mono;
+    const std::vector<TreeDipole>& D = s.dip;
+    for (std::size_t k0 = 0; k0 < m; k0 += kLanes) {
+        MonoBlock16(L.data(), s.monoCount, px + k0, py + k0, pz + k0, ox + k0, oy + k0, oz + k0);
+        if (!D.empty()) DipoleBlock16(D.data(), D.size(), px + k0, py + k0, pz + k0, ox + k0, oy + k0, oz + k0);
+    }
+}
+
+void TreeCode::Query(float theta, const Vec3Array& targets, const std::uint8_t* need, const UniformGrid* nodesOf,
+                     Vec3Array* u) const {
     const std::size_t m = targets.size();
     u->resize(m);
     stats = TreeStats{};
@@ -164,12 +250,37 @@ void TreeCode::Query(float theta, const Vec3Array& targets, Vec3Array* u) const 
     // 1. Sort the targets by leaf cell so that blocks are compact (targets beyond the grid sort last).
     tkey.resize(m);
     tidx.resize(m);
-    ParallelChunks(m, 4096, [&](std::size_t b, std::size_t e) {
-        for (std::size_t i = b; i < e; ++i) {
-            tkey[i] = geom.Key(targets.x[i], targets.y[i], targets.z[i]);
-            tidx[i] = std::uint32_t(i);
+    if (nodesOf && nodesOf->NodeCount() == m) {
+        // Grid nodes: a node's coordinate on axis a depends on its index on that axis only (NodePosition),
+        // and so do Key's bits for that axis: one table per axis, combined per node.
+        const UniformGrid& g = *nodesOf;
+        for (int a = 0; a < 3; ++a) {
+            axisKey[a].resize(std::size_t(g.nodes[a]));
+            for (int i = 0; i < g.nodes[a]; ++i) {
+                const int at[3] = {a == 0 ? i : 0, a == 1 ? i : 0, a == 2 ? i : 0};
+                axisKey[a][std::size_t(i)] = geom.AxisKey(a, g.NodePosition(at[0], at[1], at[2])[a]);
+            }
         }
-    });
+        const std::size_t n0 = std::size_t(g.nodes[0]), n1 = std::size_t(g.nodes[1]);
+        ParallelChunks(std::size_t(g.nodes[2]), 1, [&](std::size_t kb, std::size_t ke) {
+            for (std::size_t k = kb; k < ke; ++k)
+                for (std::size_t j = 0; j < n1; ++j) {
+                    const std::uint64_t kz = axisKey[2][k], ky = axisKey[1][j];
+                    const std::size_t row = n0 * (j + n1 * k);
+                    for (std::size_t i = 0; i < n0; ++i) {
+                        const std::uint64_t kx = axisKey[0][i];
+                        const bool out = kx == kOutsideKey || ky == kOutsideKey || kz == kOutsideKey;
+                        tkey[row + i] = out ? kOutsideKey : kx | ky | kz;
+                        tidx[row + i] = std::uint32_t(row + i);
+                    }
+                }
+        });
+    } else {
+        ParallelChunks(m, 4096, [&](std::size_t b, std::size_t e) {
+            geom.Keys(targets.x.data(), targets.y.data(), targets.z.data(), b, e, tkey.data());
+            for (std::size_t i = b; i < e; ++i) tidx[i] = std::uint32_t(i);
+        });
+    }
     RadixSortKeys(tkey, tidx, tkeyTmp, tidxTmp, thist, 3 * geom.depth);
     // 2. Blocks: for the first target not yet in a block, the smallest cell of the target pyramid whose
     // remaining targets number at least kBlock (or all that are left) is cut into equal runs of at most
@@ -177,10 +288,13 @@ void TreeCode::Query(float theta, const Vec3Array& targets, Vec3Array* u) const 
     blockStart.clear();
     for (std::size_t i = 0; i < m;) {
         std::size_t end = m;
+        // The run of level l contains that of level l - 1, so each level's scan resumes where the previous
+        // one stopped (the same runs as rescanning from i + 1, in O(kBlock) per block instead of O(kBlock
+        // depth): this loop is serial).
+        std::size_t e = i + 1;
         if (tkey[i] != kOutsideKey)  // beyond the grid: plain runs of the remaining targets
             for (int l = 0; l <= geom.depth; ++l) {
                 const std::uint64_t k = tkey[i] >> (3 * l);
-                std::size_t e = i + 1;
                 while (e < m && e - i < kBlock && (tkey[e] >> (3 * l)) == k) ++e;
                 if (e - i == kBlock) {  // this cell still holds >= kBlock targets from i: find its end
                     while (e < m && (tkey[e] >> (3 * l)) == k) ++e;
@@ -215,19 +329,44 @@ void TreeCode::Query(float theta, const Vec3Array& targets, Vec3Array* u) const 
         if (slot >= scratch.size()) throw std::logic_error("TreeCode::Query: arena slot beyond max_concurrency");
         TreeScratch& s = scratch[slot];
         alignas(64) float px[kBlock], py[kBlock], pz[kBlock], ox[kBlock], oy[kBlock], oz[kBlock];
+        std::uint8_t lane[kBlock];
         for (std::size_t blk = b; blk < e; ++blk) {
             const std::size_t t0 = blockStart[blk], cnt = blockStart[blk + 1] - t0;
-            for (std::size_t k = 0; k < kBlock; ++k) {
-                // Padded to whole SIMD blocks with copies of the last target (results discarded).
-                const std::uint32_t t = tidx[t0 + std::min(k, cnt - 1)];
+            if (cnt > kBlock) throw std::logic_error("TreeCode::Query: block beyond kBlock targets");
+            // The targets that are read (all without a mask), in block order; the others get 0.
+            std::size_t live = 0;
+            for (std::size_t k = 0; k < cnt; ++k) {
+                const std::uint32_t t = tidx[t0 + k];
+                if (!need || need[t]) {
+                    lane[live++] = std::uint8_t(k);
+                } else {
+                    u->x[t] = 0.0f;
+                    u->y[t] = 0.0f;
+                    u->z[t] = 0.0f;
+                }
+            }
+            if (live == 0) continue;
+            for (std::size_t k = 0; k < cnt; ++k) {
+                const std::uint32_t t = tidx[t0 + k];
                 px[k] = targets.x[t];
                 py[k] = targets.y[t];
                 pz[k] = targets.z[t];
+            }
+            // The walk sees the box of all the block's targets, as a full evaluation does, so each live
+            // target sums the same list in the same order: the same bits as without the mask.
+            WalkBlock(s, px, py, pz, cnt, theta2, original);
+            // Live targets packed to the front (lane[k] >= k: in place), padded to whole SIMD blocks with
+            // copies of the last one (results discarded); each lane's sum depends on its own target only.
+            for (std::size_t k = 0; k < kBlock; ++k) {
+                const std::size_t from = k < live ? lane[k] : live - 1;
+                px[k] = px[from];
+                py[k] = py[from];
+                pz[k] = pz[from];
                 ox[k] = oy[k] = oz[k] = 0.0f;
             }
-            WalkBlock(s, px, py, pz, cnt, theta2, original, ox, oy, oz);
-            for (std::size_t k = 0; k < cnt; ++k) {
-                const std::uint32_t t = tidx[t0 + k];
+            SumBlock(s, px, py, pz, live, ox, oy, oz);
+            for (std::size_t k = 0; k < live; ++k) {
+                const std::uint32_t t = tidx[t0 + lane[k]];
                 u->x[t] = ox[k];
                 u->y[t] = oy[k];
                 u->z[t] = oz[k];
