@@ -3,9 +3,10 @@
 # validation, hardcase, soak). Add a test by dropping tests/<label>/test_<name>.cpp.
 #
 # soak (issue 14's long runs; needs the bench's measure library, so only with VORTON_BUILD_BENCH): every
-# built-in scene for >= 3000 steps and the end-to-end ring-speed / leapfrog-period regressions. DISABLED
-# until the long-run stability work is merged (today most scenes turn non-finite; see tests/soak/), so the
-# tree stays green. Enable with `cmake -DVORTON_SOAK_DISABLED=OFF` (then `ctest -L soak`), or run
+# built-in scene for >= 3000 steps and the end-to-end ring-speed / leapfrog-period regressions. The
+# defaults' runs (test_soak, test_trajectory_regression) are DISABLED until the defaults meet issue 14 (most
+# scenes still turn non-finite with them; see tests/soak/), so the tree stays green; the long-run
+# configuration's (test_soak_long_run) are enabled. Enable with `cmake -DVORTON_SOAK_DISABLED=OFF` (then `ctest -L soak`), or run
 # ./build/tests/soak_test_soak and ./build/tests/soak_test_trajectory_regression directly.
 find_package(GTest REQUIRED)
 include(GoogleTest)
@@ -41,6 +42,8 @@ foreach(label ${labels})
         set(extra ${extra_props_${label}})
         if(target STREQUAL "soak_test_soak_checks")
             set(extra TIMEOUT 120)  # the measures' own fast tests stay enabled
+        elseif(target STREQUAL "soak_test_soak_long_run")
+            set(extra TIMEOUT 600)  # the long-run configuration meets the targets: enabled
         endif()
         gtest_discover_tests(${target} PROPERTIES LABELS ${label} ${extra} DISCOVERY_TIMEOUT 60
             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -19,44 +19,15 @@
 #include <set>
 #include <string>
 
+#include "soak_cases.h"
 #include "soak_checks.h"
 
 using namespace vorton;
 
 namespace {
 
-struct SoakCase {
-    const char* scene;
-    int steps;
-    long vortons, tracers;  // -1: as in the scene (emitter-only scenes start empty)
-};
-
-// steps >= 3000 (issue 14: "every built-in scene for >= 3000 steps"); counts about 1/3 of the scene's.
-const SoakCase kCases[] = {
-    {"candle", 3000, -1, -1},
-    {"crossed-tubes", 3000, 1000, 2000},
-    {"fire-lifts-ball", 3000, 1000, 2000},
-    {"flow-past-ball", 3000, -1, -1},
-    {"heavy-ball", 3000, 1000, 2000},
-    {"hot-ball", 3000, 1000, 2000},
-    {"jet-ring", 3000, -1, -1},
-    {"large-flame", 3000, -1, -1},
-    {"leapfrog", 3000, 2000, 2000},
-    {"light-under-heavy", 3000, 1000, 2000},
-    {"plume", 3000, -1, -1},
-    {"projectile-spiral", 3000, 1000, 2000},
-    {"projectile", 3000, 1000, 2000},
-    {"ring", 3000, 1500, 2000},
-    {"sphere-in-tube", 3000, 1000, 2000},
-    {"spinning-sphere", 3000, 1000, 2000},
-    {"stratified-ball", 3000, 1200, 2000},
-    {"vortex-sheet", 3000, 1000, 2000},
-    {"vortex-tube", 3000, 1000, 2000},
-};
-
-void PrintTo(const SoakCase& c, std::ostream* os) {
-    *os << c.scene;
-}
+using SoakCase = soak::SoakCase;
+const auto& kCases = soak::kCases;
 
 class Soak : public ::testing::TestWithParam<SoakCase> {};
 
