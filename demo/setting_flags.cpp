@@ -20,6 +20,11 @@ std::string NeedsRemesh(const io::Scene& sc) {
     return sc.settings.remeshInterval > 0 ? "" : "remeshing is off in this scene; turn it on with --remesh K";
 }
 
+std::string NeedsSfs(const io::Scene& sc) {
+    if (sc.settings.remeshInterval <= 0) return NeedsRemesh(sc);
+    return sc.settings.smagorinsky > 0 ? "" : "the SFS model is off in this scene; turn it on with --smagorinsky C";
+}
+
 std::string NeedsGridVelocity(const io::Scene& sc) {
     return sc.settings.velocityMethod != VelocityMethod::DirectVortons
                ? ""
@@ -128,6 +133,8 @@ const std::vector<SettingFlag>& SettingFlags() {
          [](Str f, Str v, S* s) { return Float(f, v, 0.0f, 1.0f, false, &s->settings.remeshFilter); }, NeedsRemesh, true},
         {"smagorinsky", "C", "Smagorinsky constant of the subgrid eddy viscosity at each remesh, 0 = off",
          [](Str f, Str v, S* s) { return Float(f, v, 0.0f, 1.0f, false, &s->settings.smagorinsky); }, NeedsRemesh, true},
+        {"sfs-model", "smagorinsky|wale", "eddy viscosity of the SFS model (its constant: --smagorinsky)",
+         [](Str f, Str v, S* s) { return ParseEnum(f, v, &s->settings.sfsModel); }, NeedsSfs, true},
         {"relaxation", "F", "relax vorticity directions towards curl u, F in [0, 1] per step, 0 = off",
          [](Str f, Str v, S* s) { return Float(f, v, 0.0f, 1.0f, false, &s->settings.relaxation); }, NeedsGridVelocity, true},
         {"viscosity", "NU", "kinematic viscosity in m^2/s, 0 = inviscid",

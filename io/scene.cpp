@@ -164,6 +164,7 @@ void ParseSimulation(const json& j, Scene* scene) {
     s.remeshDropFraction = float(o.Number("remesh_drop_fraction", s.remeshDropFraction, 0, 0.1));
     s.remeshGrowth = float(o.Number("remesh_growth", s.remeshGrowth, 0, 8));
     s.smagorinsky = float(o.Number("smagorinsky", s.smagorinsky, 0, 1));
+    s.sfsModel = o.Enum("sfs_model", s.sfsModel);
     s.relaxation = float(o.Number("relaxation", s.relaxation, 0, 1));
     s.ambientVelocity = o.Vector("ambient_velocity", s.ambientVelocity);
     s.gravity = o.Vector("gravity", s.gravity);

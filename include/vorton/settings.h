@@ -50,6 +50,12 @@ enum class Regrid {
     Pic,   ///< "pic": splat vorticity to the grid, one temporary source per grid point.
 };
 
+/// Subgrid-scale model of the remesh (src/particles/remesh_sfs.h).
+enum class SfsModel {
+    Smagorinsky,  ///< "smagorinsky": nu_t = (C h)^2 |S| (Smagorinsky 1963).
+    Wale,         ///< "wale": nu_t = (C h)^2 OP_WALE (Nicoud & Ducros 1999): zero in pure shear and rotation.
+};
+
 /// Combustion constants (SPEC §6; premixed toy model, unlimited oxygen).
 struct CombustionSettings {
     float activationTemperature = 301.5f;  ///< T_a in K (Arrhenius); typical 301.5.
@@ -132,6 +138,9 @@ struct Settings {
     /// Smagorinsky constant C_s of the subgrid-scale eddy viscosity nu_t = (C_s h)^2 |S| applied to the
     /// vorticity at each remesh (src/particles/remesh_sfs.h; needs remeshing). 0 disables. Typical 0.17.
     float smagorinsky = 0.0f;
+    /// Which eddy viscosity the SFS model uses; smagorinsky is its constant C (C_s = 0.17 for Smagorinsky,
+    /// C_w = 0.5 for WALE). Typical Smagorinsky.
+    SfsModel sfsModel = SfsModel::Smagorinsky;
     /// Pedrizzetti relaxation of the vorticity's direction towards the curl of the velocity field, per step,
     /// magnitude kept (src/physics/relaxation.h; needs a method with node velocities, not direct-vortons).
     /// In [0, 1]; 0 disables. Typical 0.3.
@@ -182,10 +191,12 @@ const char* ToString(Integrator m);
 const char* ToString(LeafMode m);
 const char* ToString(PoissonBoundary m);
 const char* ToString(Regrid m);
+const char* ToString(SfsModel m);
 bool Parse(const std::string& name, VelocityMethod* out);
 bool Parse(const std::string& name, Integrator* out);
 bool Parse(const std::string& name, LeafMode* out);
 bool Parse(const std::string& name, PoissonBoundary* out);
 bool Parse(const std::string& name, Regrid* out);
+bool Parse(const std::string& name, SfsModel* out);
 
 }  // namespace vorton

@@ -50,6 +50,43 @@ RemeshReport RemeshIfDue(const Settings& set, std::uint64_t step, float dt, Velo
 
 namespace {
 
+/// Smagorinsky's rate |S| = sqrt(2 S_ij S_ij), S the symmetric part of the velocity gradient J (1/s).
+double SmagorinskyRate(const float* J) {
+    double ss = 0;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            const double sij = 0.5 * (double(J[3 * i + j]) + double(J[3 * j + i]));
+            ss += sij * sij;
+        }
+    return std::sqrt(2.0 * ss);
+}
+
+/// WALE's rate (Nicoud & Ducros 1999), OP = (Sd:Sd)^(3/2) / ((S:S)^(5/2) + (Sd:Sd)^(5/4)), Sd the traceless
+/// symmetric part of g^2 (g = J): zero in pure shear and in pure rotation, so a laminar vortex core gets
+/// no eddy viscosity while a three-dimensional, disordered field does (1/s; square roots only: the same
+/// bits on every platform).
+double WaleRate(const float* J) {
+    double g[9], g2[9];
+    for (int k = 0; k < 9; ++k) g[k] = J[k];
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            double acc = 0;
+            for (int k = 0; k < 3; ++k) acc += g[3 * i + k] * g[3 * k + j];
+            g2[3 * i + j] = acc;
+        }
+    const double tr = (g2[0] + g2[4] + g2[8]) / 3.0;
+    double ss = 0, dd = 0;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            const double sij = 0.5 * (g[3 * i + j] + g[3 * j + i]);
+            const double dij = 0.5 * (g2[3 * i + j] + g2[3 * j + i]) - (i == j ? tr : 0.0);
+            ss += sij * sij;
+            dd += dij * dij;
+        }
+    const double den = ss * ss * std::sqrt(ss) + dd * std::sqrt(std::sqrt(dd));
+    return den > 0 ? dd * std::sqrt(dd) / den : 0.0;
+}
+
 /// The automatic lattice spacing: the cell of one mean vorton volume, cbrt(mean 4/3 pi r^3).
 double AutoSpacing(const VortonSet& s) {
     const double sumR3 = ReduceHalving<double>(
@@ -291,13 +328,7 @@ bool BuildLattice(const Settings& set, const VortonSet& s, RemeshScratch& rs, do
                 const Vec3 x{float(nd.i) * hf, float(nd.j) * hf, float(nd.k) * hf};
                 if (jac && vc->velocityGrid.Contains(x)) {
                     InterpolateJacobian(vc->velocityGrid, vc->nodeJacobian, x, J);
-                    double ss = 0;
-                    for (int i = 0; i < 3; ++i)
-                        for (int j = 0; j < 3; ++j) {
-                            const double sij = 0.5 * (double(J[3 * i + j]) + double(J[3 * j + i]));
-                            ss += sij * sij;
-                        }
-                    rs.strain[q] = float(std::sqrt(2.0 * ss));
+                    rs.strain[q] = float(set.sfsModel == SfsModel::Wale ? WaleRate(J) : SmagorinskyRate(J));
                 } else {
                     const double* a = rs.sums[q].a;
                     rs.strain[q] = float(std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]) / (h * h * h));

@@ -87,6 +87,7 @@ std::vector<Field> SettingsFields(const Settings& s) {
     F("remeshDropFraction", s.remeshDropFraction);
     F("remeshGrowth", s.remeshGrowth);
     F("smagorinsky", s.smagorinsky);
+    I("sfsModel", int(s.sfsModel));
     F("relaxation", s.relaxation);
     V("ambientVelocity", s.ambientVelocity);
     V("gravity", s.gravity);

@@ -135,6 +135,10 @@ TEST(DemoCli, EveryHelpFlagTakesEffectOrSaysWhy) {
         changesHash("--remesh-growth", "--remesh-growth 1", remeshBase, &remeshHash);
         changesHash("--smagorinsky", "--smagorinsky 0.17", remeshBase, &remeshHash);
         refused("--remesh-filter 1", "--remesh-filter 1: remeshing is off in this scene; turn it on with --remesh K");
+        const std::string sfsBase = remeshBase + " --smagorinsky 0.5";
+        const std::string sfsHash = Hash(RunCli(sfsBase));
+        changesHash("--sfs-model", "--sfs-model wale", sfsBase, &sfsHash);
+        refused("--sfs-model wale", "--sfs-model wale: the SFS model is off in this scene", remeshBase);
     }
     changesHash("--relaxation", "--relaxation 0.3");
     refused("--relaxation 0.3 --velocity direct-vortons", "--relaxation 0.3: velocity is direct-vortons");

@@ -241,7 +241,7 @@ TEST(Snapshot, Files) {
 TEST(Snapshot, FieldListsCoverTheStructs) {
     // The snapshot lists Settings, EmitterDesc, BodyDesc and BodyImpulse field by field (src/core/snapshot.cpp,
     // snapshot_format.h). A new field changes these sizes: add it to the lists, then update the sizes here.
-    EXPECT_EQ(sizeof(Settings), 192u);
+    EXPECT_EQ(sizeof(Settings), 196u);
     EXPECT_EQ(sizeof(EmitterDesc), 168u);
     EXPECT_EQ(sizeof(BodyDesc), 104u);
     EXPECT_EQ(sizeof(BodyImpulse), 64u);
