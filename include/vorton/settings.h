@@ -178,11 +178,11 @@ Status Validate(const Settings& settings);
 
 /// Turns on the long-run configuration (docs/robustness.md, "Long runs"): integrator VortonMidpoint,
 /// remeshInterval 5 with remeshGrowth 2, relaxation 0.3 and smagorinsky 0.17; other fields unchanged.
-/// With it every built-in scene runs 3000 steps (100 s at 1/30 s) without a non-finite value and within
-/// the soak bounds but one (docs/robustness.md); it is dissipative (a ring keeps ~20 % of its energy over
-/// 100 s). Not the default yet: the reference configuration stays the default until the ring's speed and
-/// the remaining scenes meet issue 14's targets with it. The relaxation needs node velocities: direct-vortons
-/// runs without it.
+/// With it every built-in scene runs 3000 steps (100 s at 1/30 s) without a non-finite value, all but four
+/// within issue 14's soak bounds (the four: tests/soak/test_soak_long_run.cpp). It is dissipative: a ring
+/// keeps ~3.5 % of its energy over 100 s and moves ~25 % slower than Saffman's formula; on the reference load
+/// it costs ~1.6x the defaults. Not the default yet for those reasons. The relaxation needs node velocities:
+/// direct-vortons runs without it.
 void UseLongRunDevices(Settings* settings);
 
 /// Names used by the CLI and scene files; Parse* return false for an unknown name.
