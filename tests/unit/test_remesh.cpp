@@ -56,6 +56,16 @@ void Blob(detail::VortonSet& v, const Settings& s) {
             }
 }
 
+// Heat on, every node kept, no filter: the moments are then exact up to rounding.
+Settings KeepEveryNode() {
+    Settings s;
+    s.heat = true;
+    s.remeshThreshold = 0.0f;
+    s.remeshDropFraction = 0.0f;
+    s.remeshFilter = 0.0f;
+    return s;
+}
+
 TEST(Remesh, M4PrimeIsAnInterpolatingPartitionOfUnity) {
     // M4'(0) = 1, M4'(+-1) = M4'(+-2) = 0, and the weights of any offset sum to 1 with first moment 0 and
     // second moment 0 (exact in real arithmetic; float rounding bound 1e-6).
@@ -77,11 +87,7 @@ TEST(Remesh, M4PrimeIsAnInterpolatingPartitionOfUnity) {
 }
 
 TEST(Remesh, ConservesCirculationImpulseSecondMomentAndHeat) {
-    Settings s;
-    s.heat = true;
-    s.remeshThreshold = 0.0f;  // keep every node: the moments are then exact up to rounding
-    s.remeshDropFraction = 0.0f;
-    s.remeshFilter = 0.0f;
+    const Settings s = KeepEveryNode();
     detail::VortonSet v;
     Blob(v, s);
     const Moments before = Measure(v, s.ambientTemperature);
@@ -143,11 +149,7 @@ TEST(Remesh, GrowthCapCoarsensTheLatticeAndKeepsTheMoments) {
     // The blob spreads onto ~4x as many nodes as it has vortons (ConservesCirculation... above). With
     // remeshGrowth = 1 the lattice must coarsen until at most as many vortons remain, and, nothing being
     // dropped, circulation, impulse and heat stay conserved at the coarser spacing.
-    Settings s;
-    s.heat = true;
-    s.remeshThreshold = 0.0f;
-    s.remeshDropFraction = 0.0f;
-    s.remeshFilter = 0.0f;
+    Settings s = KeepEveryNode();
     s.remeshGrowth = 1.0f;
     detail::VortonSet v;
     Blob(v, s);
