@@ -57,7 +57,7 @@ set_source_files_properties(${PROJECT_SOURCE_DIR}/src/core/build_info.cpp PROPER
 # Scene files (JSON) and the shared scene library used by demo, tests and bench.
 if(VORTON_BUILD_TESTS OR VORTON_BUILD_GOLDEN OR VORTON_BUILD_BENCH OR VORTON_BUILD_DEMO OR VORTON_BUILD_C_API)
     find_package(nlohmann_json 3.9 REQUIRED)
-    add_library(vorton_io STATIC io/scene.cpp)
+    add_library(vorton_io STATIC io/scene.cpp io/scene_build.cpp)
     add_library(vorton::io ALIAS vorton_io)
     target_include_directories(vorton_io PUBLIC ${PROJECT_SOURCE_DIR}/io)
     target_link_libraries(vorton_io PUBLIC vorton PRIVATE nlohmann_json::nlohmann_json vorton_options)

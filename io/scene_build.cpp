@@ -1,0 +1,110 @@
+// SPDX-License-Identifier: MIT
+// From a parsed scene to a running simulation: the particles of its distributions (rescaled to requested
+// counts) and Simulation::Create with its emitters and bodies (scene.h). The parser is scene.cpp.
+#include "scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+namespace vorton::io {
+
+Status BuildParticles(const Scene& scene, long vortonCount, long tracerCount, std::vector<VortonDesc>* vortons,
+                      std::vector<Vec3>* tracers) {
+    long scalable = 0;
+    for (const auto& d : scene.vortons) {
+        using T = VortonDistribution::Type;
+        scalable += d.type == T::Ring ? d.ring.count : d.type == T::GaussianBlob ? d.blob.count
+                                                  : d.type == T::NoiseBox      ? d.noise.count
+                                                  : d.type == T::Sheet         ? d.sheet.count
+                                                  : d.type == T::Tube          ? d.tube.count
+                                                                               : 0;
+    }
+    const double vscale = vortonCount > 0 && scalable > 0 ? double(vortonCount) / double(scalable) : 1.0;
+    auto scaled = [&](int c) { return std::max(1, int(std::lround(c * vscale))); };
+    const float t0 = scene.settings.ambientTemperature;
+    for (const auto& d : scene.vortons) {
+        Status st;
+        switch (d.type) {
+            case VortonDistribution::Type::Ring: {
+                RingDesc r = d.ring;
+                r.count = scaled(r.count);
+                st = MakeRing(r, t0, vortons);
+                break;
+            }
+            case VortonDistribution::Type::GaussianBlob: {
+                GaussianBlobDesc b = d.blob;
+                b.count = scaled(b.count);
+                st = MakeGaussianBlob(b, t0, vortons);
+                break;
+            }
+            case VortonDistribution::Type::NoiseBox: {
+                NoiseBoxDesc n = d.noise;
+                n.count = scaled(n.count);
+                st = MakeNoiseBox(n, vortons);
+                break;
+            }
+            case VortonDistribution::Type::Sheet: {
+                SheetDesc sh = d.sheet;
+                sh.count = scaled(sh.count);
+                st = MakeSheet(sh, t0, vortons);
+                break;
+            }
+            case VortonDistribution::Type::Tube: {
+                TubeDesc t = d.tube;
+                t.count = scaled(t.count);
+                st = MakeTube(t, t0, vortons);
+                break;
+            }
+            case VortonDistribution::Type::Single:
+                vortons->insert(vortons->end(), d.singles.begin(), d.singles.end());
+                break;
+        }
+        if (!st.ok()) return st;
+    }
+    long tracerTotal = 0;
+    for (const auto& d : scene.tracers) tracerTotal += d.count;
+    const double tscale = tracerCount >= 0 && tracerTotal > 0 ? double(tracerCount) / double(tracerTotal) : 1.0;
+    for (const auto& d : scene.tracers) {
+        const int c = tracerCount >= 0 ? int(std::lround(d.count * tscale)) : d.count;
+        const Status st = MakeTracerBox(d.min, d.max, c, tracers);
+        if (!st.ok()) return st;
+    }
+    return {};
+}
+
+std::unique_ptr<Simulation> CreateSimulation(const Scene& scene, long vortonCount, long tracerCount, Status* status,
+                                             tbb::task_arena* hostArena) {
+    std::vector<VortonDesc> v;
+    std::vector<Vec3> t;
+    Status st = BuildParticles(scene, vortonCount, tracerCount, &v, &t);
+    std::unique_ptr<Simulation> sim;
+    Settings settings = scene.settings;
+    if (!scene.bodies.empty() && settings.tracerVolume == 0.0f) {
+        // Tracer mass for body coupling: the fluid volume the tracer boxes fill, shared by their tracers.
+        double volume = 0.0;
+        for (const auto& d : scene.tracers) {
+            double boxVolume = 1.0;
+            for (int a = 0; a < 3; ++a)
+                if (d.max[a] > d.min[a]) boxVolume *= double(d.max[a]) - d.min[a];
+            if (d.count > 0) volume += boxVolume;
+        }
+        if (!t.empty() && volume > 0) settings.tracerVolume = float(volume / double(t.size()));
+    }
+    if (st.ok()) sim = Simulation::Create(settings, &st, hostArena);
+    if (st.ok()) st = sim->AddVortons(v);
+    if (st.ok()) st = sim->AddTracers(t);
+    for (std::size_t i = 0; st.ok() && i < scene.bodies.size(); ++i) {
+        st = sim->AddBody(scene.bodies[i]);
+        if (!st.ok()) st = Status::Invalid("$.bodies[" + std::to_string(i) + "]: " + st.message);
+    }
+    for (std::size_t i = 0; st.ok() && i < scene.emitters.size(); ++i) {
+        st = sim->AddEmitter(scene.emitters[i]);
+        if (!st.ok()) st = Status::Invalid("$.emitters[" + std::to_string(i) + "]: " + st.message);
+    }
+    if (status) *status = st;
+    return st.ok() ? std::move(sim) : nullptr;
+}
+
+}  // namespace vorton::io
