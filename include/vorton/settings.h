@@ -181,7 +181,7 @@ Status Validate(const Settings& settings);
 /// With it every built-in scene runs 3000 steps (100 s at 1/30 s) without a non-finite value, all but four
 /// within issue 14's soak bounds (the four: tests/soak/test_soak_long_run.cpp). It is dissipative: a ring
 /// keeps ~3.5 % of its energy over 100 s and moves ~25 % slower than Saffman's formula; on the reference load
-/// it costs ~1.6x the defaults. Not the default yet for those reasons. The relaxation needs node velocities:
+/// it costs 1.5x the defaults. Not the default yet for those reasons. The relaxation needs node velocities:
 /// direct-vortons runs without it.
 void UseLongRunDevices(Settings* settings);
 
