@@ -27,6 +27,7 @@ struct SettingFlag {
     /// Why the flag cannot change anything with the scene's final settings ("" = it does). nullptr: always does.
     std::string (*noEffect)(const io::Scene& scene);
     bool compareKey;  ///< Also accepted as a --compare key.
+    bool preset = false;  ///< A preset of several settings: applied before the other flags, which override it.
 };
 const std::vector<SettingFlag>& SettingFlags();
 /// The entry for `key` (without dashes), or nullptr.

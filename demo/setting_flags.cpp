@@ -116,7 +116,7 @@ const std::vector<SettingFlag>& SettingFlags() {
              UseLongRunDevices(&s->settings);
              return Status{};
          },
-         nullptr, false},
+         nullptr, false, /*preset=*/true},
         {"integrator", "euler|midpoint|vorton-midpoint", "advection: first or second order (vorton-midpoint: vortons only)",
          [](Str f, Str v, S* s) { return ParseEnum(f, v, &s->settings.integrator); }, nullptr, true},
         {"remesh", "K", "remesh the vortons onto the M4' lattice every K steps, 0 = off",
@@ -186,11 +186,10 @@ Status ApplyOverride(const std::string& key, const std::string& value, io::Scene
 Status ApplyOptions(const Options& o, io::Scene* scene, bool checkEffect) {
     // The demo sub-steps adaptively unless told not to (the library default is off; --substeps).
     scene->settings.adaptiveSubsteps = true;
-    // --long-run is a preset: it goes first, wherever it stands, so that the other flags override it.
-    auto isPreset = [](const SettingFlag* f) { return std::string(f->key) == "long-run"; };
+    // Presets (--long-run) go first, wherever they stand, so that the other flags override them.
     for (int pass = 0; pass < 2; ++pass)
         for (const auto& [flag, value] : o.settings) {
-            if (isPreset(flag) != (pass == 0)) continue;
+            if (flag->preset != (pass == 0)) continue;
             Status st = flag->apply("--" + std::string(flag->key), value, scene);
             if (!st.ok()) return st;
         }
