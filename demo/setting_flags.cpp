@@ -133,7 +133,7 @@ const std::vector<SettingFlag>& SettingFlags() {
          [](Str f, Str v, S* s) { return Float(f, v, 0.0f, 1.0f, false, &s->settings.remeshFilter); }, NeedsRemesh, true},
         {"smagorinsky", "C", "Smagorinsky constant of the subgrid eddy viscosity at each remesh, 0 = off",
          [](Str f, Str v, S* s) { return Float(f, v, 0.0f, 1.0f, false, &s->settings.smagorinsky); }, NeedsRemesh, true},
-        {"sfs-model", "smagorinsky|wale", "eddy viscosity of the SFS model (its constant: --smagorinsky)",
+        {"sfs-model", "smagorinsky|wale|vms", "eddy viscosity of the SFS model (its constant: --smagorinsky)",
          [](Str f, Str v, S* s) { return ParseEnum(f, v, &s->settings.sfsModel); }, NeedsSfs, true},
         {"relaxation", "F", "relax vorticity directions towards curl u, F in [0, 1] per step, 0 = off",
          [](Str f, Str v, S* s) { return Float(f, v, 0.0f, 1.0f, false, &s->settings.relaxation); }, NeedsGridVelocity, true},

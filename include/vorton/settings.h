@@ -54,6 +54,9 @@ enum class Regrid {
 enum class SfsModel {
     Smagorinsky,  ///< "smagorinsky": nu_t = (C h)^2 |S| (Smagorinsky 1963).
     Wale,         ///< "wale": nu_t = (C h)^2 OP_WALE (Nicoud & Ducros 1999): zero in pure shear and rotation.
+    /// "vms": the Smagorinsky nu_t acting on the small scales only (variational multiscale, Hughes, Mazzei &
+    /// Jansen 2000): the lattice-scale part of the field diffuses, a resolved core barely does.
+    Vms,
 };
 
 /// Combustion constants (SPEC §6; premixed toy model, unlimited oxygen).
@@ -139,7 +142,7 @@ struct Settings {
     /// vorticity at each remesh (src/particles/remesh_sfs.h; needs remeshing). 0 disables. Typical 0.17.
     float smagorinsky = 0.0f;
     /// Which eddy viscosity the SFS model uses; smagorinsky is its constant C (C_s = 0.17 for Smagorinsky,
-    /// C_w = 0.5 for WALE). Typical Smagorinsky.
+    /// C_w = 0.5 for WALE, the Smagorinsky constant for VMS). Typical Smagorinsky.
     SfsModel sfsModel = SfsModel::Smagorinsky;
     /// Pedrizzetti relaxation of the vorticity's direction towards the curl of the velocity field, per step,
     /// magnitude kept (src/physics/relaxation.h; needs a method with node velocities, not direct-vortons).

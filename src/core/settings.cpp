@@ -54,7 +54,7 @@ const char* const kIntegrators[] = {"euler", "midpoint", "vorton-midpoint"};
 const char* const kLeaves[] = {"super", "original"};
 const char* const kBoundaries[] = {"tight", "expanded", "free-space"};
 const char* const kRegrids[] = {"none", "pic"};
-const char* const kSfsModels[] = {"smagorinsky", "wale"};
+const char* const kSfsModels[] = {"smagorinsky", "wale", "vms"};
 
 }  // namespace
 
@@ -73,7 +73,7 @@ Status Validate(const Settings& s) {
     c.Require(int(s.leaf) >= 0 && int(s.leaf) < 2, "leaf", int(s.leaf), "unknown leaf mode");
     c.Require(int(s.poissonBoundary) >= 0 && int(s.poissonBoundary) < 3, "poissonBoundary", int(s.poissonBoundary), "unknown boundary");
     c.Require(int(s.regrid) >= 0 && int(s.regrid) < 2, "regrid", int(s.regrid), "unknown regrid");
-    c.Require(int(s.sfsModel) >= 0 && int(s.sfsModel) < 2, "sfsModel", int(s.sfsModel), "unknown SFS model");
+    c.Require(int(s.sfsModel) >= 0 && int(s.sfsModel) <= int(SfsModel::Vms), "sfsModel", int(s.sfsModel), "unknown SFS model");
     c.Require(std::isfinite(s.mollify) && s.mollify >= 0 && s.mollify <= 100, "mollify", s.mollify, "must be in [0, 100] (0 = off)");
     c.Require(std::isfinite(s.theta) && s.theta >= 0 && s.theta <= 2, "theta", s.theta, "must be in [0, 2]");
     c.Require(std::isfinite(s.poissonTolerance) && s.poissonTolerance > 0 && s.poissonTolerance < 1, "poissonTolerance",

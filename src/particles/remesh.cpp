@@ -335,7 +335,8 @@ bool BuildLattice(const Settings& set, const VortonSet& s, RemeshScratch& rs, do
                 }
             }
         });
-        SubgridDiffusion(rs, span, h, double(sfsTime), double(set.smagorinsky), heat || fuel);
+        SubgridDiffusion(rs, span, h, double(sfsTime), double(set.smagorinsky), heat || fuel,
+                         set.sfsModel == SfsModel::Vms);
     }
     return true;
 }

@@ -72,6 +72,7 @@ struct RemeshScratch {
     std::vector<NodeSum> sums;
     std::vector<std::uint8_t> keep;
     std::vector<std::array<double, 3>> filtered, filteredScalars;
+    std::vector<std::array<double, 6>> small, smallPass;  ///< Small-scale part of the SFS model (vms).
     std::vector<float> strain;        ///< |S| per lattice node (the SFS model, remesh_sfs.h).
     VortonSet next;                   ///< The population being built.
 

@@ -34,7 +34,9 @@ namespace vorton::detail {
 /// Applies the eddy viscosity to rs.sums[*].a (vorticity strengths of the lattice nodes rs.nodeKey, keys
 /// of the box `span` as remesh.cpp builds them), with rs.strain[q] = |S| at node q. h: lattice spacing (m),
 /// dtr: time since the last remesh (s). scalars: also the heat, fuel and flame sums, with the eddy
-/// diffusivity nu_t / Pr_t (Pr_t = 0.7).
-void SubgridDiffusion(RemeshScratch& rs, const std::uint64_t span[3], double h, double dtr, double cs, bool scalars);
+/// diffusivity nu_t / Pr_t (Pr_t = 0.7). smallScales (SfsModel::Vms): the fluxes diffuse the small-scale
+/// part v - F v of each channel instead of v (F: the (1, 2, 1) / 4 lattice filter per axis).
+void SubgridDiffusion(RemeshScratch& rs, const std::uint64_t span[3], double h, double dtr, double cs, bool scalars,
+                      bool smallScales);
 
 }  // namespace vorton::detail
