@@ -16,6 +16,10 @@ std::string NeedsHeat(const io::Scene& sc) {
     return sc.settings.heat ? "" : "heat is off in this scene; turn it on with --heat or in the scene file";
 }
 
+std::string NeedsGaussianCore(const io::Scene& sc) {
+    return io::HasGaussianCore(sc) ? "" : "the scene has no Gaussian ring or tube (core accounting applies to those)";
+}
+
 std::string NeedsRemesh(const io::Scene& sc) {
     return sc.settings.remeshInterval > 0 ? "" : "remeshing is off in this scene; turn it on with --remesh K";
 }
@@ -137,6 +141,15 @@ const std::vector<SettingFlag>& SettingFlags() {
          [](Str f, Str v, S* s) { return ParseEnum(f, v, &s->settings.sfsModel); }, NeedsSfs, true},
         {"relaxation", "F", "relax vorticity directions towards curl u, F in [0, 1] per step, 0 = off",
          [](Str f, Str v, S* s) { return Float(f, v, 0.0f, 1.0f, false, &s->settings.relaxation); }, NeedsGridVelocity, true},
+        {"core-accounting", "on|off",
+         "Gaussian ring and tube cores sampled narrower by the kernel core, so the flow has the named core (default on)",
+         [](Str f, Str v, S* s) {
+             if (v != "on" && v != "off")
+                 return Status::Invalid("--" + std::string(f) + " " + std::string(v) + ": expected on or off");
+             s->coreAccounting = v == "on";
+             return Status{};
+         },
+         NeedsGaussianCore, false},
         {"viscosity", "NU", "kinematic viscosity in m^2/s, 0 = inviscid",
          [](Str f, Str v, S* s) { return Float(f, v, 0.0f, 1e6f, false, &s->settings.viscosity); }, nullptr, true},
         {"heat", nullptr, "turn the temperature channel on (heat diffusion, --diffusivity)",

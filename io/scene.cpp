@@ -139,6 +139,7 @@ void ParseSimulation(const json& j, Scene* scene) {
     s.velocityMethod = o.Enum("velocity", s.velocityMethod);
     // The long-run preset (vorton::UseLongRunDevices) first: the keys below override it.
     if (o.Bool("long_run", false)) UseLongRunDevices(&s);
+    scene->coreAccounting = o.Bool("core_accounting", scene->coreAccounting);
     if (const json* m = o.Get("mollify")) {
         if (m->is_string() && m->get<std::string>() == "off")
             s.mollify = 0.0f;

@@ -32,6 +32,9 @@ struct Scene {
     Settings settings;
     float dt = 1.0f / 30.0f;  ///< Step in s.
     int steps = 300;          ///< Default run length.
+    /// "core_accounting" (simulation, default true): Gaussian ring and tube cores are sampled narrower by the
+    /// kernel core of the first step, so the flow has the core the scene names (RingDesc::accountCore).
+    bool coreAccounting = true;
     std::vector<VortonDistribution> vortons;
     std::vector<TracerDistribution> tracers;
     std::vector<EmitterDesc> emitters;  ///< Added to the simulation in file order ("emitters").
@@ -52,9 +55,14 @@ std::vector<std::string> BuiltinScenes();
 Status BuildParticles(const Scene& scene, long vortonCount, long tracerCount, std::vector<VortonDesc>* vortons,
                       std::vector<Vec3>* tracers);
 
+/// True when the scene has a Gaussian-profile ring or tube (what Scene::coreAccounting acts on).
+bool HasGaussianCore(const Scene& scene);
+
 /// Convenience: create a simulation from a scene (settings + particles + emitters + bodies; emitter rates
 /// are not rescaled by vortonCount / tracerCount). With bodies and Settings::tracerVolume 0, the tracer
-/// volume is set to the total volume of the tracer boxes over the tracer count.
+/// volume is set to the total volume of the tracer boxes over the tracer count. With Scene::coreAccounting
+/// the particles are built twice: the first build gives the kernel core (Simulation::KernelCoreLength) the
+/// Gaussian rings and tubes of the second account for (same lattice, so the same grid and the same core).
 std::unique_ptr<Simulation> CreateSimulation(const Scene& scene, long vortonCount, long tracerCount, Status* status,
                                              tbb::task_arena* hostArena = nullptr);
 

@@ -74,8 +74,10 @@ Status BuildParticles(const Scene& scene, long vortonCount, long tracerCount, st
     return {};
 }
 
-std::unique_ptr<Simulation> CreateSimulation(const Scene& scene, long vortonCount, long tracerCount, Status* status,
-                                             tbb::task_arena* hostArena) {
+namespace {
+
+std::unique_ptr<Simulation> Create(const Scene& scene, long vortonCount, long tracerCount, Status* status,
+                                   tbb::task_arena* hostArena) {
     std::vector<VortonDesc> v;
     std::vector<Vec3> t;
     Status st = BuildParticles(scene, vortonCount, tracerCount, &v, &t);
@@ -105,6 +107,33 @@ std::unique_ptr<Simulation> CreateSimulation(const Scene& scene, long vortonCoun
     }
     if (status) *status = st;
     return st.ok() ? std::move(sim) : nullptr;
+}
+
+}  // namespace
+
+bool HasGaussianCore(const Scene& scene) {
+    using T = VortonDistribution::Type;
+    for (const auto& d : scene.vortons)
+        if ((d.type == T::Ring && d.ring.profile == RingProfile::Gaussian) ||
+            (d.type == T::Tube && d.tube.profile == RingProfile::Gaussian))
+            return true;
+    return false;
+}
+
+std::unique_ptr<Simulation> CreateSimulation(const Scene& scene, long vortonCount, long tracerCount, Status* status,
+                                             tbb::task_arena* hostArena) {
+    auto sim = Create(scene, vortonCount, tracerCount, status, hostArena);
+    if (!sim || !scene.coreAccounting || !HasGaussianCore(scene)) return sim;
+    // Core accounting: the kernel core of these particles, then the same lattices with the Gaussian cores
+    // sampled narrower by it (the positions do not change, so neither do the grid and the core).
+    const float core = sim->KernelCoreLength();
+    Scene accounted = scene;
+    for (auto& d : accounted.vortons) {
+        d.ring.accountCore = d.tube.accountCore = true;
+        d.ring.kernelCore = d.tube.kernelCore = core;
+    }
+    sim.reset();
+    return Create(accounted, vortonCount, tracerCount, status, hostArena);
 }
 
 }  // namespace vorton::io

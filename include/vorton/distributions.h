@@ -23,6 +23,14 @@ struct RingDesc {
     RingProfile profile = RingProfile::Gaussian;
     float circulation = 4.0f;  ///< Gamma in m^2/s. Typical 1..10.
     int count = 4000;          ///< Approximate number of vortons (> 0).
+    /// Core accounting (Gaussian profile): the velocity kernel spreads each vorton over a ball of radius
+    /// rho = max(kernelCore, vorton radius) (src/velocity/kernel.h), which adds (2/5) rho^2 to the core's
+    /// second moment d^2. With accountCore the strengths follow exp(-d^2/delta_s^2), delta_s^2 = delta^2 -
+    /// (2/5) rho^2 (at least (delta / 2)^2 and (1.5 hs)^2, hs the lattice spacing), on the same lattice, so
+    /// the induced field has core delta.
+    /// kernelCore: the mollified core length of the first step (Simulation::KernelCoreLength), >= 0.
+    bool accountCore = false;
+    float kernelCore = 0.0f;
 };
 
 /// Isolated Gaussian blob omega = w0 exp(-d^2/delta^2) (and optional temperature excess), lattice-sampled.
@@ -69,6 +77,9 @@ struct TubeDesc {
     float perturbation = 0.0f; ///< m.
     float wavelength = 1.0f;   ///< m, > 0.
     int count = 2000;
+    /// Core accounting, as for RingDesc.
+    bool accountCore = false;
+    float kernelCore = 0.0f;
 };
 
 /// Vortons with random vorticity in a box (the projectile scenes' seed slab).

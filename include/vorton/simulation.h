@@ -150,6 +150,11 @@ public:
     /// Does nothing when points or out is null.
     void SampleVelocity(const Vec3* points, std::size_t count, Vec3* out) const;
 
+    /// The auto-mollified core length L h that a velocity evaluation of the current particles would give
+    /// (the grid around vortons and tracers, Settings::mollify; 0 when it is off): each vorton's kernel core
+    /// is max(this, its radius). Scene builders pass it to RingDesc/TubeDesc::kernelCore (core accounting).
+    float KernelCoreLength() const;
+
     /// 64-bit FNV-1a hash over the raw bytes of the whole state in id order.
     std::uint64_t StateHash() const;
 

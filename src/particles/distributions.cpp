@@ -65,6 +65,20 @@ void Frame(Vec3 axis, Vec3* e1, Vec3* e2) {
     *e2 = Cross(axis, *e1);
 }
 
+// The width the strengths of a Gaussian core delta are sampled with so that the field, each vorton spread
+// over a ball of radius rho (variance rho^2 / 5 per axis, (2/5) rho^2 in a cross-section), has core delta:
+// delta_s^2 = delta^2 - (2/5) rho^2, but at least delta / 2 and 1.5 lattice spacings hs, never more than delta
+// (a kernel that wide leaves the core thicker than delta). The spacing floor is measured: the long-run
+// preset's ring at 1500 vortons (the soak label's count) sampled on 1.04 hs turned disordered within 100 s
+// (energy 2.6 E0), on 1.25 hs 1.18 E0, on 1.5 hs it stays within 1.1 E0; the scene's 4000 vortons are
+// accounted in full (0.17 m > 1.5 hs = 0.16 m).
+double SampledCore(bool account, double delta, double kernelCore, double vortonRadius, double hs) {
+    if (!account) return delta;
+    const double rho = std::max(kernelCore, vortonRadius);
+    const double floor = std::max(0.5 * delta, 1.5 * hs);
+    return std::min(delta, std::sqrt(std::max(delta * delta - 0.4 * rho * rho, floor * floor)));
+}
+
 }  // namespace
 
 Status MakeRing(const RingDesc& d, float ambientTemperature, std::vector<VortonDesc>* out) {
@@ -75,6 +89,7 @@ Status MakeRing(const RingDesc& d, float ambientTemperature, std::vector<VortonD
         return Bad("ring.core_radius", d.coreRadius, "must be finite, > 0 and < radius");
     if (!std::isfinite(d.circulation)) return Bad("ring.circulation", d.circulation, "must be finite");
     if (!(d.count > 0 && d.count <= 50000000)) return Bad("ring.count", d.count, "must be in [1, 5e7]");
+    if (!(std::isfinite(d.kernelCore) && d.kernelCore >= 0)) return Bad("ring.kernel_core", d.kernelCore, "must be finite and >= 0");
     const Vec3 axis = d.axis / Length(d.axis);
     Vec3 e1, e2;
     Frame(axis, &e1, &e2);
@@ -89,6 +104,7 @@ Status MakeRing(const RingDesc& d, float ambientTemperature, std::vector<VortonD
     const double nrD = std::ceil((R + cut) / hs), nzD = std::ceil(cut / hs);
     if (4.0 * nrD * nrD * 2.0 * nzD > kMaxLatticeCells) return LatticeTooLarge(shape, 4.0 * nrD * nrD * 2.0 * nzD);
     const int nr = int(nrD), nz = int(nzD);
+    const double sampled = SampledCore(d.accountCore, d.coreRadius, d.kernelCore, hs * kRadiusPerSpacing, hs);
     struct P {
         double x, y, z, f, rho;
     };
@@ -100,7 +116,7 @@ Status MakeRing(const RingDesc& d, float ambientTemperature, std::vector<VortonD
                 const double rho = std::sqrt(x * x + y * y);
                 const double dist2 = (rho - R) * (rho - R) + z * z;
                 if (dist2 >= cut * cut || rho <= 0) continue;
-                const double f = gauss ? Exp(-dist2 / (double(d.coreRadius) * d.coreRadius)) : 1.0;
+                const double f = gauss ? Exp(-dist2 / (sampled * sampled)) : 1.0;
                 pts.push_back({x, y, z, f, rho});
             }
     if (Status st = CheckMade(shape, pts.size(), d.count, hs); !st.ok()) return st;
@@ -243,6 +259,7 @@ Status MakeTube(const TubeDesc& d, float ambientTemperature, std::vector<VortonD
         return Bad("tube.perturbation", d.perturbation, "must be finite and >= 0");
     if (!(std::isfinite(d.wavelength) && d.wavelength > 0)) return Bad("tube.wavelength", d.wavelength, "must be finite and > 0");
     if (!(d.count > 0 && d.count <= 50000000)) return Bad("tube.count", d.count, "must be in [1, 5e7]");
+    if (!(std::isfinite(d.kernelCore) && d.kernelCore >= 0)) return Bad("tube.kernel_core", d.kernelCore, "must be finite and >= 0");
     const Vec3 axis = d.axis / Length(d.axis);
     Vec3 e1, e2;
     Frame(axis, &e1, &e2);
@@ -256,6 +273,7 @@ Status MakeTube(const TubeDesc& d, float ambientTemperature, std::vector<VortonD
     const int ns = int(nsD);
     const double ha = double(d.length) / ns;
     const int nc = int(ncD);
+    const double sampled = SampledCore(d.accountCore, d.coreRadius, d.kernelCore, Cbrt(3.0 * hs * hs * ha / (4.0 * kPi)), hs);
     // One cross-section (in-plane lattice), normalised so that Sum omega hs^2 = Gamma exactly.
     struct P {
         double x, y, f;
@@ -266,7 +284,7 @@ Status MakeTube(const TubeDesc& d, float ambientTemperature, std::vector<VortonD
         for (int i = -nc; i < nc; ++i) {
             const double x = (i + 0.5) * hs, y = (j + 0.5) * hs, d2 = x * x + y * y;
             if (d2 >= cut * cut) continue;
-            const double f = gauss ? Exp(-d2 / (double(d.coreRadius) * d.coreRadius)) : 1.0;
+            const double f = gauss ? Exp(-d2 / (sampled * sampled)) : 1.0;
             section.push_back({x, y, f});
             unit += f * hs * hs;
         }

@@ -196,4 +196,14 @@ void Simulation::SampleVelocity(const Vec3* points, std::size_t count, Vec3* out
     for (std::size_t i = 0; i < count; ++i) out[i] = u.get(i) + s.settings.ambientVelocity;
 }
 
+float Simulation::KernelCoreLength() const {
+    const Impl& s = *mImpl;
+    if (s.vortons.pos.size() == 0) return 0.0f;
+    return s.arena->execute([&] {
+        const bool tracers = s.tracers.pos.size() > 0;
+        return detail::MollifiedCoreLength(
+            s.settings, detail::FitVelocityGrid(s.vortons.pos, s.vortons.radius, tracers ? &s.tracers.pos : nullptr, nullptr));
+    });
+}
+
 }  // namespace vorton

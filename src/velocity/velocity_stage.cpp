@@ -115,6 +115,21 @@ void AddAmbient(Vec3 w, Vec3Array* u) {
 
 }  // namespace
 
+UniformGrid FitVelocityGrid(const Vec3Array& vpos, const std::vector<float>& radius, const Vec3Array* tpos,
+                            const float* tracerBox) {
+    const float margin = radius.empty() ? 0.0f : *std::max_element(radius.begin(), radius.end());
+    return FitGrid(vpos, tpos, std::max<std::size_t>(vpos.size(), 1), margin, tracerBox);
+}
+
+float MollifiedCoreLength(const Settings& s, const UniformGrid& grid) {
+    int active = 0;
+    const double measure = grid.CellMeasure(&active);
+    const double h = active ? RootN(measure, active) : 0.0;
+    // Capped at the largest float: a huge grid times a huge L would be inf, which the snapshot of the state
+    // refuses (found by fuzzing); the field is the same (the core covers everything either way).
+    return s.mollify > 0.0f ? float(std::min(double(s.mollify) * h, double(std::numeric_limits<float>::max()))) : 0.0f;
+}
+
 bool NodesReadAnywhere(const Settings& s, bool haveBodies) {
     return haveBodies || s.adaptiveSubsteps || (s.remeshInterval > 0 && s.smagorinsky > 0.0f);
 }
@@ -138,21 +153,14 @@ void EvaluateVelocity(const Settings& s, const VortonSet& vortons, const Velocit
     const bool haveTracers = tpos && tpos->size() > 0;
 
     // 1. Grid around vortons and tracers, ~one cell per vorton, margin of one (largest) vorton radius.
-    const float margin = radius.empty() ? 0.0f : *std::max_element(radius.begin(), radius.end());
     const bool boxKnown = haveTracers && t.tracerBox && t.tracerBox->valid;
-    vc.grid = FitGrid(vpos, haveTracers ? tpos : nullptr, std::max<std::size_t>(vpos.size(), 1), margin,
-                      boxKnown ? t.tracerBox->box : nullptr);
+    vc.grid = FitVelocityGrid(vpos, radius, haveTracers ? tpos : nullptr, boxKnown ? t.tracerBox->box : nullptr);
     if (boxKnown) t.tracerBox->valid = false;  // used once: the next fit follows the next advection
     vc.velocityGrid = vc.grid;
     vc.grid.NodePositions(&vc.nodePositions);
 
     // 2. Auto-mollification: core radius L * h with h the cell size (k-th root of the cell measure).
-    int active = 0;
-    const double measure = vc.grid.CellMeasure(&active);
-    const double h = active ? RootN(measure, active) : 0.0;
-    // Capped at the largest float: a huge grid times a huge L would be inf, which the snapshot of the state
-    // refuses (found by fuzzing); the field is the same (the core covers everything either way).
-    vc.coreLength = s.mollify > 0.0f ? float(std::min(double(s.mollify) * h, double(std::numeric_limits<float>::max()))) : 0.0f;
+    vc.coreLength = MollifiedCoreLength(s, vc.grid);
     BuildSources(vpos, vortons.vort, radius, vc.coreLength, &vc.sources);
     log.times.ms[kPhaseGrid] += timer.Lap();
 

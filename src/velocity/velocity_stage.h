@@ -49,6 +49,15 @@ struct VelocityContext {
     std::vector<std::uint8_t> outsideFlags;  ///< Per particle: 1 = outside the grid (scratch, reused).
 };
 
+/// Step 1: the grid of a velocity evaluation around the vortons and the tracers (tpos may be null), about one
+/// cell per vorton, with a margin of the largest vorton radius; tracerBox: their box when known, or null.
+UniformGrid FitVelocityGrid(const Vec3Array& vpos, const std::vector<float>& radius, const Vec3Array* tpos,
+                            const float* tracerBox);
+
+/// Step 2: the auto-mollified core length L h of that grid (h the k-th root of its cell measure), 0 when
+/// Settings::mollify is off. Each vorton's core is max(this, its radius) (kernel.h).
+float MollifiedCoreLength(const Settings& s, const UniformGrid& grid);
+
 /// Where the velocity stage evaluates and writes: the vortons' (or predictor) positions and velocities, and
 /// optionally tracers with the box of their positions when it is known (used once, then cleared).
 struct VelocityTargets {

@@ -122,6 +122,16 @@ TEST(DemoCli, EveryHelpFlagTakesEffectOrSaysWhy) {
     changesHash("--regrid", "--regrid pic");
     refused("--regrid pic --velocity tree-vortons", "--regrid pic: velocity is tree-vortons");
     changesHash("--long-run", "--long-run");  // the preset (vorton::UseLongRunDevices)
+    {
+        // At the scene's 4000 vortons (at 300 the core is already within 1.5 lattice spacings: nothing to
+        // account for, distributions.cpp).
+        const std::string full = kRing + " --tracers 200 --steps 1 --no-render --hash";
+        const std::string fullHash = Hash(RunCli(full));
+        changesHash("--core-accounting", "--core-accounting off", full, &fullHash);
+    }
+    refused("--core-accounting sideways", "--core-accounting sideways: expected on or off");
+    refused("--core-accounting off", "--core-accounting off: the scene has no Gaussian ring or tube",
+            "--scene projectile --quiet --no-render --steps 1 --vortons 300 --tracers 200");
     changesHash("--integrator", "--integrator midpoint");
     changesHash("--integrator", "--integrator vorton-midpoint");
     changesHash("--remesh", "--remesh 1");
@@ -138,6 +148,7 @@ TEST(DemoCli, EveryHelpFlagTakesEffectOrSaysWhy) {
         const std::string sfsBase = remeshBase + " --smagorinsky 0.5";
         const std::string sfsHash = Hash(RunCli(sfsBase));
         changesHash("--sfs-model", "--sfs-model wale", sfsBase, &sfsHash);
+        changesHash("--sfs-model", "--sfs-model vms", sfsBase, &sfsHash);
         refused("--sfs-model wale", "--sfs-model wale: the SFS model is off in this scene", remeshBase);
     }
     changesHash("--relaxation", "--relaxation 0.3");
