@@ -25,9 +25,17 @@ namespace vorton::bench {
 namespace {
 
 // Stability-device settings to sweep, one line each (vorton-demo setting flags, ';'-separated); "" = the
-// defaults. E.g. add "remesh=5" or "relaxation=0.3;remesh=5" once those settings exist.
+// defaults, swept over every method x integrator x dt. The other lines run on the default method
+// (tree-grid) with their own integrator, at both dt: one line per device or configuration.
 const char* const kDevices[] = {
     "",
+    "core-accounting=off",
+    "integrator=vorton-midpoint;remesh=5",
+    "integrator=vorton-midpoint;relaxation=0.3",
+    "long-run",
+    "long-run;core-accounting=off",
+    "long-run;smagorinsky=0",
+    "long-run;sfs-model=vms;smagorinsky=0.45",
 };
 
 const char* const kMethods[] = {"tree-grid", "direct-vortons", "poisson", "tree-vortons"};
@@ -54,16 +62,17 @@ struct Row {
 std::vector<Row> Sweep(bool quick) {
     std::vector<Row> rows;
     const std::vector<long> ringCounts = quick ? std::vector<long>{4000} : std::vector<long>{4000, 16000};
+    auto add = [&](const char* method, const std::string& params, float dt) {
+        for (const long n : ringCounts) rows.push_back({"ring", method, params, n, dt});
+        rows.push_back({"thin-ring", method, params, 8000, dt});
+        rows.push_back({"leapfrog", method, params, -1, dt});
+    };
+    for (const char* method : kMethods)
+        for (const std::string& integrator : Integrators())
+            for (const float dt : {1.0f / 30.0f, 1.0f / 60.0f}) add(method, "integrator=" + integrator, dt);
     for (const char* device : kDevices)
-        for (const char* method : kMethods)
-            for (const std::string& integrator : Integrators())
-                for (const float dt : {1.0f / 30.0f, 1.0f / 60.0f}) {
-                    std::string params =
-                        "integrator=" + integrator + (*device ? std::string(";") + device : "");
-                    for (const long n : ringCounts) rows.push_back({"ring", method, params, n, dt});
-                    rows.push_back({"thin-ring", method, params, 8000, dt});
-                    rows.push_back({"leapfrog", method, params, -1, dt});
-                }
+        if (*device)
+            for (const float dt : {1.0f / 30.0f, 1.0f / 60.0f}) add("tree-grid", device, dt);
     return rows;
 }
 

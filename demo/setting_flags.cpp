@@ -141,12 +141,14 @@ const std::vector<SettingFlag>& SettingFlags() {
          [](Str f, Str v, S* s) { return ParseEnum(f, v, &s->settings.sfsModel); }, NeedsSfs, true},
         {"relaxation", "F", "relax vorticity directions towards curl u, F in [0, 1] per step, 0 = off",
          [](Str f, Str v, S* s) { return Float(f, v, 0.0f, 1.0f, false, &s->settings.relaxation); }, NeedsGridVelocity, true},
-        {"core-accounting", "on|off",
-         "Gaussian ring and tube cores sampled narrower by the kernel core, so the flow has the named core (default on)",
+        {"core-accounting", "on|off|auto",
+         "Gaussian ring and tube cores sampled narrower by the kernel core, so the flow has the named core "
+         "(default auto: when the scene remeshes)",
          [](Str f, Str v, S* s) {
-             if (v != "on" && v != "off")
-                 return Status::Invalid("--" + std::string(f) + " " + std::string(v) + ": expected on or off");
-             s->coreAccounting = v == "on";
+             using C = io::Scene::CoreAccounting;
+             if (v != "on" && v != "off" && v != "auto")
+                 return Status::Invalid("--" + std::string(f) + " " + std::string(v) + ": expected on, off or auto");
+             s->coreAccounting = v == "on" ? C::On : v == "off" ? C::Off : C::Auto;
              return Status{};
          },
          NeedsGaussianCore, false},

@@ -139,7 +139,14 @@ void ParseSimulation(const json& j, Scene* scene) {
     s.velocityMethod = o.Enum("velocity", s.velocityMethod);
     // The long-run preset (vorton::UseLongRunDevices) first: the keys below override it.
     if (o.Bool("long_run", false)) UseLongRunDevices(&s);
-    scene->coreAccounting = o.Bool("core_accounting", scene->coreAccounting);
+    if (const json* c = o.Get("core_accounting")) {
+        if (c->is_boolean())
+            scene->coreAccounting = c->get<bool>() ? Scene::CoreAccounting::On : Scene::CoreAccounting::Off;
+        else if (c->is_string() && c->get<std::string>() == "auto")
+            scene->coreAccounting = Scene::CoreAccounting::Auto;
+        else
+            Fail("$.simulation.core_accounting", "expected true, false or \"auto\", got " + Show(*c));
+    }
     if (const json* m = o.Get("mollify")) {
         if (m->is_string() && m->get<std::string>() == "off")
             s.mollify = 0.0f;

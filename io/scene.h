@@ -32,9 +32,17 @@ struct Scene {
     Settings settings;
     float dt = 1.0f / 30.0f;  ///< Step in s.
     int steps = 300;          ///< Default run length.
-    /// "core_accounting" (simulation, default true): Gaussian ring and tube cores are sampled narrower by the
-    /// kernel core of the first step, so the flow has the core the scene names (RingDesc::accountCore).
-    bool coreAccounting = true;
+    /// "core_accounting" (simulation: true, false or "auto", the default): Gaussian ring and tube cores are
+    /// sampled narrower by the kernel core of the first step, so the flow has the core the scene names
+    /// (RingDesc::accountCore). Auto: when the scene remeshes (Settings::remeshInterval > 0), which keeps
+    /// the narrower samples regular; without remeshing they disorder sooner (the midpoint rule's thin ring
+    /// and leapfrog diverged within 6 s, docs/robustness.md).
+    enum class CoreAccounting { Auto, On, Off };
+    CoreAccounting coreAccounting = CoreAccounting::Auto;
+    bool AccountsCores() const {
+        return coreAccounting == CoreAccounting::On ||
+               (coreAccounting == CoreAccounting::Auto && settings.remeshInterval > 0);
+    }
     std::vector<VortonDistribution> vortons;
     std::vector<TracerDistribution> tracers;
     std::vector<EmitterDesc> emitters;  ///< Added to the simulation in file order ("emitters").

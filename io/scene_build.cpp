@@ -123,7 +123,7 @@ bool HasGaussianCore(const Scene& scene) {
 std::unique_ptr<Simulation> CreateSimulation(const Scene& scene, long vortonCount, long tracerCount, Status* status,
                                              tbb::task_arena* hostArena) {
     auto sim = Create(scene, vortonCount, tracerCount, status, hostArena);
-    if (!sim || !scene.coreAccounting || !HasGaussianCore(scene)) return sim;
+    if (!sim || !scene.AccountsCores() || !HasGaussianCore(scene)) return sim;
     // Core accounting: the kernel core of these particles, then the same lattices with the Gaussian cores
     // sampled narrower by it (the positions do not change, so neither do the grid and the core).
     const float core = sim->KernelCoreLength();

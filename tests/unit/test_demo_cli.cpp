@@ -127,10 +127,10 @@ TEST(DemoCli, EveryHelpFlagTakesEffectOrSaysWhy) {
         // account for, distributions.cpp).
         const std::string full = kRing + " --tracers 200 --steps 1 --no-render --hash";
         const std::string fullHash = Hash(RunCli(full));
-        changesHash("--core-accounting", "--core-accounting off", full, &fullHash);
+        changesHash("--core-accounting", "--core-accounting on", full, &fullHash);  // auto: off without remeshing
     }
-    refused("--core-accounting sideways", "--core-accounting sideways: expected on or off");
-    refused("--core-accounting off", "--core-accounting off: the scene has no Gaussian ring or tube",
+    refused("--core-accounting sideways", "--core-accounting sideways: expected on, off or auto");
+    refused("--core-accounting on", "--core-accounting on: the scene has no Gaussian ring or tube",
             "--scene projectile --quiet --no-render --steps 1 --vortons 300 --tracers 200");
     changesHash("--integrator", "--integrator midpoint");
     changesHash("--integrator", "--integrator vorton-midpoint");

@@ -39,7 +39,7 @@ double EarlyRingSpeed(bool accounting, float* core) {
     io::Scene scene;
     EXPECT_TRUE(io::LoadScene("ring", &scene).ok());
     scene.tracers.clear();
-    scene.coreAccounting = accounting;
+    scene.coreAccounting = accounting ? io::Scene::CoreAccounting::On : io::Scene::CoreAccounting::Off;
     scene.settings.integrator = Integrator::Midpoint;
     scene.settings.threads = 2;
     Status st;
