@@ -29,7 +29,7 @@ namespace {
 // (tree-grid) with their own integrator, at both dt: one line per device or configuration.
 const char* const kDevices[] = {
     "",
-    "core-accounting=off",
+    "core-accounting=on",
     "integrator=vorton-midpoint;remesh=5",
     "integrator=vorton-midpoint;relaxation=0.3",
     "long-run",
