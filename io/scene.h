@@ -69,8 +69,8 @@ bool HasGaussianCore(const Scene& scene);
 /// Convenience: create a simulation from a scene (settings + particles + emitters + bodies; emitter rates
 /// are not rescaled by vortonCount / tracerCount). With bodies and Settings::tracerVolume 0, the tracer
 /// volume is set to the total volume of the tracer boxes over the tracer count. With Scene::coreAccounting
-/// the particles are built twice: the first build gives the kernel core (Simulation::KernelCoreLength) the
-/// Gaussian rings and tubes of the second account for (same lattice, so the same grid and the same core).
+/// the particles are built twice: the first build gives the kernel core (Simulation::KernelCoreLength, no
+/// simulation created) the Gaussian rings and tubes of the second account for (same lattice, same core).
 std::unique_ptr<Simulation> CreateSimulation(const Scene& scene, long vortonCount, long tracerCount, Status* status,
                                              tbb::task_arena* hostArena = nullptr);
 

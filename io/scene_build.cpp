@@ -24,39 +24,29 @@ Status BuildParticles(const Scene& scene, long vortonCount, long tracerCount, st
     const double vscale = vortonCount > 0 && scalable > 0 ? double(vortonCount) / double(scalable) : 1.0;
     auto scaled = [&](int c) { return std::max(1, int(std::lround(c * vscale))); };
     const float t0 = scene.settings.ambientTemperature;
+    // Each distribution with its count rescaled, made by its generator.
+    auto make = [&](auto desc, auto generate) {
+        desc.count = scaled(desc.count);
+        return generate(desc);
+    };
     for (const auto& d : scene.vortons) {
         Status st;
         switch (d.type) {
-            case VortonDistribution::Type::Ring: {
-                RingDesc r = d.ring;
-                r.count = scaled(r.count);
-                st = MakeRing(r, t0, vortons);
+            case VortonDistribution::Type::Ring:
+                st = make(d.ring, [&](const RingDesc& r) { return MakeRing(r, t0, vortons); });
                 break;
-            }
-            case VortonDistribution::Type::GaussianBlob: {
-                GaussianBlobDesc b = d.blob;
-                b.count = scaled(b.count);
-                st = MakeGaussianBlob(b, t0, vortons);
+            case VortonDistribution::Type::GaussianBlob:
+                st = make(d.blob, [&](const GaussianBlobDesc& b) { return MakeGaussianBlob(b, t0, vortons); });
                 break;
-            }
-            case VortonDistribution::Type::NoiseBox: {
-                NoiseBoxDesc n = d.noise;
-                n.count = scaled(n.count);
-                st = MakeNoiseBox(n, vortons);
+            case VortonDistribution::Type::NoiseBox:
+                st = make(d.noise, [&](const NoiseBoxDesc& n) { return MakeNoiseBox(n, vortons); });
                 break;
-            }
-            case VortonDistribution::Type::Sheet: {
-                SheetDesc sh = d.sheet;
-                sh.count = scaled(sh.count);
-                st = MakeSheet(sh, t0, vortons);
+            case VortonDistribution::Type::Sheet:
+                st = make(d.sheet, [&](const SheetDesc& sh) { return MakeSheet(sh, t0, vortons); });
                 break;
-            }
-            case VortonDistribution::Type::Tube: {
-                TubeDesc t = d.tube;
-                t.count = scaled(t.count);
-                st = MakeTube(t, t0, vortons);
+            case VortonDistribution::Type::Tube:
+                st = make(d.tube, [&](const TubeDesc& tb) { return MakeTube(tb, t0, vortons); });
                 break;
-            }
             case VortonDistribution::Type::Single:
                 vortons->insert(vortons->end(), d.singles.begin(), d.singles.end());
                 break;
@@ -122,17 +112,21 @@ bool HasGaussianCore(const Scene& scene) {
 
 std::unique_ptr<Simulation> CreateSimulation(const Scene& scene, long vortonCount, long tracerCount, Status* status,
                                              tbb::task_arena* hostArena) {
-    auto sim = Create(scene, vortonCount, tracerCount, status, hostArena);
-    if (!sim || !scene.AccountsCores() || !HasGaussianCore(scene)) return sim;
-    // Core accounting: the kernel core of these particles, then the same lattices with the Gaussian cores
-    // sampled narrower by it (the positions do not change, so neither do the grid and the core).
-    const float core = sim->KernelCoreLength();
+    if (!scene.AccountsCores() || !HasGaussianCore(scene)) return Create(scene, vortonCount, tracerCount, status, hostArena);
+    // Core accounting: the kernel core of the particles as built, then the same lattices with the Gaussian
+    // cores sampled narrower by it (the positions do not change, so neither do the grid and the core).
+    std::vector<VortonDesc> v;
+    std::vector<Vec3> t;
+    if (Status st = BuildParticles(scene, vortonCount, tracerCount, &v, &t); !st.ok()) {
+        if (status) *status = st;
+        return nullptr;
+    }
+    const float core = Simulation::KernelCoreLength(scene.settings, v, t);
     Scene accounted = scene;
     for (auto& d : accounted.vortons) {
         d.ring.accountCore = d.tube.accountCore = true;
         d.ring.kernelCore = d.tube.kernelCore = core;
     }
-    sim.reset();
     return Create(accounted, vortonCount, tracerCount, status, hostArena);
 }
 

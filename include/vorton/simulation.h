@@ -154,6 +154,9 @@ public:
     /// (the grid around vortons and tracers, Settings::mollify; 0 when it is off): each vorton's kernel core
     /// is max(this, its radius). Scene builders pass it to RingDesc/TubeDesc::kernelCore (core accounting).
     float KernelCoreLength() const;
+    /// The same for particles not yet added to a simulation (no simulation is created).
+    static float KernelCoreLength(const Settings& settings, const std::vector<VortonDesc>& vortons,
+                                  const std::vector<Vec3>& tracers);
 
     /// 64-bit FNV-1a hash over the raw bytes of the whole state in id order.
     std::uint64_t StateHash() const;

@@ -196,14 +196,34 @@ void Simulation::SampleVelocity(const Vec3* points, std::size_t count, Vec3* out
     for (std::size_t i = 0; i < count; ++i) out[i] = u.get(i) + s.settings.ambientVelocity;
 }
 
+namespace {
+
+float CoreLengthOf(const Settings& settings, const detail::Vec3Array& vortons, const std::vector<float>& radius,
+                   const detail::Vec3Array& tracers) {
+    if (vortons.size() == 0) return 0.0f;
+    const detail::Vec3Array* t = tracers.size() > 0 ? &tracers : nullptr;
+    return detail::MollifiedCoreLength(settings, detail::FitVelocityGrid(vortons, radius, t, nullptr));
+}
+
+}  // namespace
+
 float Simulation::KernelCoreLength() const {
     const Impl& s = *mImpl;
-    if (s.vortons.pos.size() == 0) return 0.0f;
-    return s.arena->execute([&] {
-        const bool tracers = s.tracers.pos.size() > 0;
-        return detail::MollifiedCoreLength(
-            s.settings, detail::FitVelocityGrid(s.vortons.pos, s.vortons.radius, tracers ? &s.tracers.pos : nullptr, nullptr));
-    });
+    return s.arena->execute([&] { return CoreLengthOf(s.settings, s.vortons.pos, s.vortons.radius, s.tracers.pos); });
+}
+
+float Simulation::KernelCoreLength(const Settings& settings, const std::vector<VortonDesc>& vortons,
+                                   const std::vector<Vec3>& tracers) {
+    detail::Vec3Array v, t;
+    std::vector<float> radius(vortons.size());
+    v.resize(vortons.size());
+    t.resize(tracers.size());
+    for (std::size_t i = 0; i < vortons.size(); ++i) {
+        v.set(i, vortons[i].position);
+        radius[i] = vortons[i].radius;
+    }
+    for (std::size_t i = 0; i < tracers.size(); ++i) t.set(i, tracers[i]);
+    return CoreLengthOf(settings, v, radius, t);
 }
 
 }  // namespace vorton
