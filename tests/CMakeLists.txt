@@ -6,7 +6,7 @@
 # built-in scene for >= 3000 steps and the end-to-end ring-speed / leapfrog-period regressions. The
 # defaults' runs (test_soak, test_trajectory_regression) are DISABLED until the defaults meet issue 14 (most
 # scenes still turn non-finite with them; see tests/soak/), so the tree stays green; the long-run
-# configuration's (test_soak_long_run) are enabled. Enable with `cmake -DVORTON_SOAK_DISABLED=OFF` (then `ctest -L soak`), or run
+# configuration's (test_soak_long_run, test_trajectory_long_run) are enabled. Enable with `cmake -DVORTON_SOAK_DISABLED=OFF` (then `ctest -L soak`), or run
 # ./build/tests/soak_test_soak and ./build/tests/soak_test_trajectory_regression directly.
 find_package(GTest REQUIRED)
 include(GoogleTest)
@@ -42,8 +42,8 @@ foreach(label ${labels})
         set(extra ${extra_props_${label}})
         if(target STREQUAL "soak_test_soak_checks")
             set(extra TIMEOUT 120)  # the measures' own fast tests stay enabled
-        elseif(target STREQUAL "soak_test_soak_long_run")
-            set(extra TIMEOUT 600)  # the long-run configuration meets the targets: enabled
+        elseif(target STREQUAL "soak_test_soak_long_run" OR target STREQUAL "soak_test_trajectory_long_run")
+            set(extra TIMEOUT 600)  # the long-run configuration meets these bounds: enabled
         endif()
         gtest_discover_tests(${target} PROPERTIES LABELS ${label} ${extra} DISCOVERY_TIMEOUT 60
             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
