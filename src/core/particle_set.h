@@ -77,8 +77,8 @@ struct ChannelArrays {
 
 /// Box of all positions of a set as the last stage that moved every particle wrote them (lo xyz, hi xyz),
 /// valid until anything else moves, adds or removes a particle (every operation of the set clears it; so
-/// must a stage that moves particles, e.g. the bodies); the next grid fit uses it instead of reading the
-/// positions again, and clears it.
+/// must a stage that moves particles, e.g. the bodies); the grid fits use it instead of reading the
+/// positions again (as often as they fit: a fit does not move them).
 struct PositionBox {
     bool valid = false;
     float box[6] = {};

@@ -155,7 +155,9 @@ void EvaluateVelocity(const Settings& s, const VortonSet& vortons, const Velocit
     // 1. Grid around vortons and tracers, ~one cell per vorton, margin of one (largest) vorton radius.
     const bool boxKnown = haveTracers && t.tracerBox && t.tracerBox->valid;
     vc.grid = FitVelocityGrid(vpos, radius, haveTracers ? tpos : nullptr, boxKnown ? t.tracerBox->box : nullptr);
-    if (boxKnown) t.tracerBox->valid = false;  // used once: the next fit follows the next advection
+    // The box stays valid until the tracers move: the advection writes the new one, every other move (bodies,
+    // appends, kills, restores) invalidates it. So vorton-midpoint's second fit, and the next step's first
+    // fit, read it instead of the 256 000 tracers of the reference load (0.2 ms).
     vc.velocityGrid = vc.grid;
     vc.grid.NodePositions(&vc.nodePositions);
 
