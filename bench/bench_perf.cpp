@@ -77,9 +77,13 @@ double CopyBandwidth() {
     return best + 0.0 * b[bytes / 2];
 }
 
+// The perf rows time the classic pipeline (Euler, none of the long-run devices: one velocity evaluation per
+// step, as the article's sample and issue 16's solver targets), unless `defaults`: the library defaults.
 std::unique_ptr<Simulation> Ring(int vortons, int tracers, int threads, bool fireBodies,
-                                 VelocityMethod method = VelocityMethod::TreeGrid, LeafMode leaf = LeafMode::Super) {
+                                 VelocityMethod method = VelocityMethod::TreeGrid, LeafMode leaf = LeafMode::Super,
+                                 bool defaults = false) {
     Settings s;
+    if (!defaults) UseClassicDevices(&s);
     s.velocityMethod = method;
     s.leaf = leaf;
     s.poissonBoundary = PoissonBoundary::FreeSpace;
@@ -240,6 +244,17 @@ int RunPerf(bool quick) {
         PrintPhases("reference load (2 threads)", ph);
         Row("speedup_2_threads", ms1 / ms2, "ratio", ">=1.7");
         Row("ms_step_reference_load", ms2, "ms", "<=6");
+    }
+    // The library defaults (the long-run devices: vorton-midpoint, remeshing, SFS, relaxation) on the same
+    // load against the classic pipeline, alternating, 2 threads (issue 14's cost target: <= 1.25x).
+    {
+        auto classic = Ring(1000, 256000, 2, false);
+        auto defaults = Ring(1000, 256000, 2, false, VelocityMethod::TreeGrid, LeafMode::Super, true);
+        double msClassic = 0, msDefaults = 0;
+        PhaseTimes ph;
+        MsPerStepAlternating(*classic, *defaults, 2, 2 * steps, &msClassic, &msDefaults, &ph);
+        Row("ms_step_reference_load_defaults", msDefaults, "ms", "report");
+        Row("defaults_cost_ratio_reference_load", msDefaults / msClassic, "ratio", "<=1.25");
     }
     {
         auto sim = Ring(1000, 256000, 2, true);

@@ -24,14 +24,15 @@ namespace vorton::bench {
 
 namespace {
 
-// Stability-device settings to sweep, one line each (vorton-demo setting flags, ';'-separated); "" = the
-// defaults, swept over every method x integrator x dt. The other lines run on the default method
-// (tree-grid) with their own integrator, at both dt: one line per device or configuration.
+// Stability-device settings to sweep, one line each (vorton-demo setting flags, ';'-separated, applied in
+// order); "classic" (the seed's pipeline, no long-run device) is swept over every method x integrator x dt.
+// The other lines run on the default method (tree-grid) with their own integrator, at both dt: one line
+// per device or configuration; "long-run" is the library defaults.
 const char* const kDevices[] = {
-    "",
-    "core-accounting=on",
-    "integrator=vorton-midpoint;remesh=5",
-    "integrator=vorton-midpoint;relaxation=0.3",
+    "classic",
+    "classic;core-accounting=on",
+    "classic;integrator=vorton-midpoint;remesh=5",
+    "classic;integrator=vorton-midpoint;relaxation=0.3",
     "long-run",
     "long-run;core-accounting=off",
     "long-run;smagorinsky=0",
@@ -69,9 +70,10 @@ std::vector<Row> Sweep(bool quick) {
     };
     for (const char* method : kMethods)
         for (const std::string& integrator : Integrators())
-            for (const float dt : {1.0f / 30.0f, 1.0f / 60.0f}) add(method, "integrator=" + integrator, dt);
+            for (const float dt : {1.0f / 30.0f, 1.0f / 60.0f})
+                add(method, std::string(kDevices[0]) + ";integrator=" + integrator, dt);
     for (const char* device : kDevices)
-        if (*device)
+        if (device != kDevices[0])
             for (const float dt : {1.0f / 30.0f, 1.0f / 60.0f}) add("tree-grid", device, dt);
     return rows;
 }
@@ -125,7 +127,7 @@ int RunTrajectory(const BenchArgs& a) {
         tStart, tEnd, saffman02, saffman015, leapEnd, maxPasses, threads);
 
     // The converged leapfrog reference first (cached in the CSV of an earlier run with the same length).
-    Row ref{"leapfrog", "direct-vortons", "integrator=midpoint", -1, 1.0f / 120.0f};
+    Row ref{"leapfrog", "direct-vortons", "classic;integrator=midpoint", -1, 1.0f / 120.0f};
     const std::string refKey =
         "role=reference;t_end=" + Num(leapEnd) + ";max_passes=" + std::to_string(maxPasses) + ";period=2(t2-t1)";
     std::string refLine;

@@ -88,6 +88,12 @@ Status Substeps(const std::string& flag, const std::string& v, io::Scene* sc) {
     return st;
 }
 
+// The fields the presets (--long-run, --classic) set.
+bool SameDevices(const Settings& a, const Settings& b) {
+    return a.integrator == b.integrator && a.remeshInterval == b.remeshInterval && a.remeshGrowth == b.remeshGrowth &&
+           a.smagorinsky == b.smagorinsky && a.relaxation == b.relaxation;
+}
+
 using S = io::Scene;
 using Str = const std::string&;
 
@@ -114,10 +120,18 @@ const std::vector<SettingFlag>& SettingFlags() {
         {"regrid", "none|pic", "particle-in-cell regrid of the sources (direct-grid, tree-grid)",
          [](Str f, Str v, S* s) { return ParseEnum(f, v, &s->settings.regrid); }, NeedsGridSources, true},
         {"long-run", nullptr,
-         "long-run configuration (vorton-midpoint, remesh 5, growth 2, relaxation 0.3, smagorinsky 0.17); "
-         "applied before the other flags, which override it",
+         "long-run configuration, the defaults (vorton-midpoint, remesh 5, growth 2, relaxation 0.3, smagorinsky "
+         "0.17), over a scene's own choices; applied before the other flags, which override it",
          [](Str, Str, S* s) {
              UseLongRunDevices(&s->settings);
+             return Status{};
+         },
+         nullptr, false, /*preset=*/true},
+        {"classic", nullptr,
+         "the seed article's pipeline without the long-run devices (euler, remesh 0, growth 0, relaxation 0, "
+         "smagorinsky 0): cheaper, unstable over minutes; applied before the other flags, which override it",
+         [](Str, Str, S* s) {
+             UseClassicDevices(&s->settings);
              return Status{};
          },
          nullptr, false, /*preset=*/true},
@@ -201,12 +215,27 @@ Status ApplyOverride(const std::string& key, const std::string& value, io::Scene
 Status ApplyOptions(const Options& o, io::Scene* scene, bool checkEffect) {
     // The demo sub-steps adaptively unless told not to (the library default is off; --substeps).
     scene->settings.adaptiveSubsteps = true;
-    // Presets (--long-run) go first, wherever they stand, so that the other flags override them.
+    // Presets (--long-run, --classic) go first, wherever they stand, so that the other flags override them;
+    // they contradict each other.
+    std::string preset;
+    for (const auto& [flag, value] : o.settings)
+        if (flag->preset) {
+            if (!preset.empty() && preset != flag->key)
+                return Status::Invalid("--" + preset + " and --" + std::string(flag->key) + ": choose one preset");
+            preset = flag->key;
+        }
     for (int pass = 0; pass < 2; ++pass)
         for (const auto& [flag, value] : o.settings) {
             if (flag->preset != (pass == 0)) continue;
+            const Settings before = scene->settings;
             Status st = flag->apply("--" + std::string(flag->key), value, scene);
             if (!st.ok()) return st;
+            // A preset the scene already runs would do nothing.
+            if (checkEffect && flag->preset && SameDevices(before, scene->settings))
+                return Status::Invalid("--" + std::string(flag->key) + ": the scene already runs " +
+                                       (preset == "classic" ? "the classic pipeline"
+                                                            : "the long-run configuration (the defaults)") +
+                                       "; nothing to change");
         }
     Status st = Validate(scene->settings);
     if (!st.ok() || !checkEffect) return st;

@@ -137,8 +137,12 @@ void ParseSimulation(const json& j, Scene* scene) {
     if (o.Get("dt") && !(scene->dt > 0)) Fail("$.simulation.dt", "must be > 0");
     scene->steps = int(o.Int("steps", scene->steps, 0, 100000000));
     s.velocityMethod = o.Enum("velocity", s.velocityMethod);
-    // The long-run preset (vorton::UseLongRunDevices) first: the keys below override it.
-    if (o.Bool("long_run", false)) UseLongRunDevices(&s);
+    // The presets (vorton::UseLongRunDevices, the defaults; vorton::UseClassicDevices) first: the keys below
+    // override them.
+    const bool longRun = o.Bool("long_run", false), classic = o.Bool("classic", false);
+    if (longRun && classic) Fail("$.simulation.classic", "true together with long_run: choose one preset");
+    if (longRun) UseLongRunDevices(&s);
+    if (classic) UseClassicDevices(&s);
     if (const json* c = o.Get("core_accounting")) {
         if (c->is_boolean())
             scene->coreAccounting = c->get<bool>() ? Scene::CoreAccounting::On : Scene::CoreAccounting::Off;

@@ -85,7 +85,7 @@ struct Settings {
     float poissonTolerance = 1e-4f;  ///< Multigrid stops when |residual| / |rhs| < this. Typical 1e-4.
     int poissonMaxCycles = 30;       ///< Cap on V-cycles per solve. Typical 30.
     Regrid regrid = Regrid::None;    ///< PIC regrid of sources for grid methods. Typical None.
-    Integrator integrator = Integrator::Euler;  ///< Typical Euler (reference) or VortonMidpoint (long runs).
+    Integrator integrator = Integrator::VortonMidpoint;  ///< Typical VortonMidpoint; Euler is the article's (UseClassicDevices).
 
     // --- Fluid -------------------------------------------------------------------------------------
     /// Kinematic viscosity nu in m^2/s for PSE diffusion of vorticity; 0 disables the stage. Typical 0.01.
@@ -114,9 +114,9 @@ struct Settings {
     // --- Long-run regularity (docs/robustness.md) ---------------------------------------------------
     /// Remesh the vortons every remeshInterval steps: strengths redistributed onto a lattice with the M4'
     /// kernel (src/particles/remesh.h), restoring the overlap and regularity that Lagrangian distortion
-    /// destroys. 0 disables (the default: not every scene is stable with it yet, docs/robustness.md);
-    /// the long-run configuration there uses 5.
-    int remeshInterval = 0;
+    /// destroys. 0 disables (UseClassicDevices: then most scenes turn non-finite within two minutes,
+    /// docs/robustness.md). Typical 5.
+    int remeshInterval = 5;
     /// Lattice spacing of the remesh in m; 0 = automatic: the spacing whose cell holds one vorton's volume,
     /// cbrt(mean 4/3 pi r^3). Typical 0.
     float remeshSpacing = 0.0f;
@@ -133,21 +133,21 @@ struct Settings {
     /// the vortons the first remesh found (raised when emitters or AddVortons bring more, never by a remesh);
     /// beyond it the lattice coarsens (spacing x cbrt(kept / budget)), so a spreading flow keeps its cost
     /// and loses resolution instead (src/particles/remesh.h). 0 disables; else in [1, 8]. Typical 2.
-    float remeshGrowth = 0.0f;
+    float remeshGrowth = 2.0f;
     /// Lattice filter of the remesh, s in [0, 1]: the lattice-scale (Nyquist) mode of the remeshed
     /// vorticity is multiplied by 1 - s per axis, a mode of wavenumber k by 1 - s sin^4(k h / 2)
     /// (src/particles/remesh.h). 0 disables. Typical 0.5.
     float remeshFilter = 0.5f;
     /// Smagorinsky constant C_s of the subgrid-scale eddy viscosity nu_t = (C_s h)^2 |S| applied to the
     /// vorticity at each remesh (src/particles/remesh_sfs.h; needs remeshing). 0 disables. Typical 0.17.
-    float smagorinsky = 0.0f;
+    float smagorinsky = 0.17f;
     /// Which eddy viscosity the SFS model uses; smagorinsky is its constant C (C_s = 0.17 for Smagorinsky,
     /// C_w = 0.5 for WALE, the Smagorinsky constant for VMS). Typical Smagorinsky.
     SfsModel sfsModel = SfsModel::Smagorinsky;
     /// Pedrizzetti relaxation of the vorticity's direction towards the curl of the velocity field, per step,
     /// magnitude kept (src/physics/relaxation.h; needs a method with node velocities, not direct-vortons).
     /// In [0, 1]; 0 disables. Typical 0.3.
-    float relaxation = 0.0f;
+    float relaxation = 0.3f;
 
     // --- Stability: adaptive sub-stepping (docs/robustness.md) ---------------------------------------
     /// Splits a step into n equal sub-steps when the step would exceed a limit below: n is the smallest
@@ -179,14 +179,19 @@ struct Settings {
 /// Checks every field; returns InvalidArgument naming the first bad field and its value.
 Status Validate(const Settings& settings);
 
-/// Turns on the long-run configuration (docs/robustness.md, "Long runs"): integrator VortonMidpoint,
-/// remeshInterval 5 with remeshGrowth 2, relaxation 0.3 and smagorinsky 0.17; other fields unchanged.
-/// With it every built-in scene runs 3000 steps (100 s at 1/30 s) without a non-finite value, all but four
-/// within issue 14's soak bounds (the four: tests/soak/test_soak_long_run.cpp). It is dissipative: a ring
-/// keeps ~3.5 % of its energy over 100 s and moves ~25 % slower than Saffman's formula; on the reference load
-/// it costs 1.5x the defaults. Not the default yet for those reasons. The relaxation needs node velocities:
-/// direct-vortons runs without it.
+/// The long-run configuration, which the defaults are (docs/robustness.md, "Long runs"): integrator
+/// VortonMidpoint, remeshInterval 5 with remeshGrowth 2, relaxation 0.3 and smagorinsky 0.17; other fields
+/// unchanged. With it every built-in scene runs 18 000 steps (10 minutes at 1/30 s) without a non-finite
+/// value. It is dissipative at the lattice scale (a remeshed ring moves 8 % slower than Saffman's formula
+/// over 3 s) and on the reference load it costs about 1.4x the classic pipeline. The relaxation needs node
+/// velocities: direct-vortons without tracers runs without it.
 void UseLongRunDevices(Settings* settings);
+
+/// The classic pipeline of the seed article, without the long-run devices: integrator Euler, no remeshing
+/// (remeshInterval 0, remeshGrowth 0), no SFS model (smagorinsky 0), no relaxation; other fields unchanged.
+/// Cheaper and smooth over seconds, but most built-in scenes turn non-finite within two minutes of
+/// simulated time and a ring moves a quarter slower than Saffman's formula (docs/robustness.md).
+void UseClassicDevices(Settings* settings);
 
 /// Names used by the CLI and scene files; Parse* return false for an unknown name.
 const char* ToString(VelocityMethod m);

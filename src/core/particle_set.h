@@ -277,20 +277,26 @@ public:
         next.Reset(m);
     }
 
-    /// Swaps the population of `next` (same layout, e.g. built with CopyLayout + Reset + writes) in: every
+    /// Takes the population of `next` (same layout, e.g. built with CopyLayout + Reset + writes): every
     /// state channel and an in-step carry of `next` are taken, other carries emptied, the history restarts,
-    /// scratch untouched. `next` keeps the old population's storage, so a stage that owns it reuses the
-    /// capacity at its next replacement (no allocation in steady state).
+    /// scratch untouched. Swapped in, so that `next` keeps the old population's storage and a stage that owns
+    /// it reuses the capacity at its next replacement (no allocation in steady state); copied instead when
+    /// the set has a reserved capacity (Settings::maxVortons), whose arrays, and the spans over them, must
+    /// never move.
     void Replace(ParticleSet& next) {
         box.valid = false;
         const std::size_t m = next.Count();
         ForEachPresent([&](int c, const ChannelInfo& info, ChannelArrays a) {
             const ChannelArrays b = next.Arrays(c);
             for (int j = 0; j < a.components; ++j) {
-                if (info.kind == ChannelKind::kState || (info.kind == ChannelKind::kCarry && b.c[j]->size() == m))
-                    a.c[j]->swap(*b.c[j]);
-                else if (info.kind == ChannelKind::kCarry)
+                if (info.kind == ChannelKind::kState || (info.kind == ChannelKind::kCarry && b.c[j]->size() == m)) {
+                    if (mReserved > 0 && a.c[j]->capacity() >= m)
+                        a.c[j]->assign(b.c[j]->begin(), b.c[j]->end());
+                    else
+                        a.c[j]->swap(*b.c[j]);
+                } else if (info.kind == ChannelKind::kCarry) {
                     a.c[j]->clear();
+                }
             }
         });
         historyCount = 0;

@@ -66,6 +66,14 @@ void UseLongRunDevices(Settings* s) {
     s->relaxation = 0.3f;  // skipped by direct-vortons, which has no node field (Settings::relaxation)
 }
 
+void UseClassicDevices(Settings* s) {
+    s->integrator = Integrator::Euler;
+    s->remeshInterval = 0;
+    s->remeshGrowth = 0.0f;
+    s->smagorinsky = 0.0f;
+    s->relaxation = 0.0f;
+}
+
 Status Validate(const Settings& s) {
     Checker c;
     c.Require(int(s.velocityMethod) >= 0 && int(s.velocityMethod) < 5, "velocityMethod", int(s.velocityMethod), "unknown method");

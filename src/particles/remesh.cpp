@@ -22,8 +22,9 @@ namespace vorton::detail {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-// Per axis at most 2^20 lattice nodes: keys fit 60 bits. A state whose vortons span more (a stray vorton
-// a million spacings away) is left as it is for this remesh (RemeshReport::skipped).
+// Per axis at most 2^20 lattice nodes: keys fit 60 bits. When the vortons span more (a stray vorton a
+// million spacings away), those outside the velocity grid are left as they are and the bulk is remeshed
+// (RemeshReport::skipped counts them; all of them when even the bulk spans more).
 constexpr std::int64_t kMaxSpan = std::int64_t(1) << 20;
 
 using NodeSum = RemeshScratch::NodeSum;
@@ -101,10 +102,10 @@ double AutoSpacing(const VortonSet& s) {
 }
 
 /// The lattice of spacing h: box, support cells, nodes, M4' weights and node sums, then the
-/// lattice filter and the SFS model, into rs. False when the vortons span more than the addressable
-/// lattice.
+/// lattice filter and the SFS model, into rs, from the vortons with outside[i] == 0 (all when outside is
+/// empty). False when they span more than the addressable lattice.
 bool BuildLattice(const Settings& set, const VortonSet& s, RemeshScratch& rs, double h, float sfsTime,
-                  VelocityContext* vc) {
+                  VelocityContext* vc, const std::vector<std::uint8_t>& outside) {
     const std::size_t n = s.Count();
     const bool heat = s.Has(VortonSet::kTemperature), fuel = s.Has(VortonSet::kFuel), ages = s.HasAges();
     const float hf = float(h);
@@ -114,6 +115,7 @@ bool BuildLattice(const Settings& set, const VortonSet& s, RemeshScratch& rs, do
     rs.base.resize(3 * n);
     struct Box {
         std::int64_t lo[3] = {INT64_MAX, INT64_MAX, INT64_MAX}, hi[3] = {INT64_MIN, INT64_MIN, INT64_MIN};
+        float pmin[3] = {INFINITY, INFINITY, INFINITY}, pmax[3] = {-INFINITY, -INFINITY, -INFINITY};
     };
     const Box box = ReduceHalving<Box>(
         0, n, 4096,
@@ -126,8 +128,11 @@ bool BuildLattice(const Settings& set, const VortonSet& s, RemeshScratch& rs, do
                     // Out of any addressable range: clamp, the span test below refuses the remesh.
                     const std::int64_t c = t < -4e15 ? std::int64_t(-4e15) : t > 4e15 ? std::int64_t(4e15) : std::int64_t(t);
                     rs.base[3 * i + a] = c - 1;
+                    if (!outside.empty() && outside[i]) continue;
                     bx.lo[a] = std::min(bx.lo[a], c - 1);
                     bx.hi[a] = std::max(bx.hi[a], c - 1);
+                    bx.pmin[a] = std::min(bx.pmin[a], p[a]);
+                    bx.pmax[a] = std::max(bx.pmax[a], p[a]);
                 }
             }
             return bx;
@@ -136,9 +141,17 @@ bool BuildLattice(const Settings& set, const VortonSet& s, RemeshScratch& rs, do
             for (int a = 0; a < 3; ++a) {
                 l.lo[a] = std::min(l.lo[a], r.lo[a]);
                 l.hi[a] = std::max(l.hi[a], r.hi[a]);
+                l.pmin[a] = std::min(l.pmin[a], r.pmin[a]);
+                l.pmax[a] = std::max(l.pmax[a], r.pmax[a]);
             }
             return l;
         });
+    // A flat axis: every vorton at one coordinate (a planar sheet). The lattice is 2-D there: the vortons
+    // keep that coordinate, and neither the filter nor the SFS model spreads them off the plane.
+    for (int a = 0; a < 3; ++a) {
+        rs.flat[a] = box.pmin[a] == box.pmax[a];
+        rs.flatAt[a] = box.pmin[a];
+    }
     std::uint64_t* span = rs.span;
     for (int a = 0; a < 3; ++a) {
         const std::int64_t sp = box.hi[a] - box.lo[a] + 4;
@@ -151,20 +164,29 @@ bool BuildLattice(const Settings& set, const VortonSet& s, RemeshScratch& rs, do
     auto nodeOf = [&](std::uint64_t key) { return rs.NodeOf(key); };
 
     // Vortons sorted by support cell (key, then id: a total order, so any sort gives the same result).
-    rs.sorted.resize(n);
-    ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
-        for (std::size_t i = b; i < e; ++i)
-            rs.sorted[i] = {keyOf(rs.base[3 * i], rs.base[3 * i + 1], rs.base[3 * i + 2]), std::uint32_t(i)};
-    });
+    if (outside.empty()) {
+        rs.sorted.resize(n);
+        ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
+            for (std::size_t i = b; i < e; ++i)
+                rs.sorted[i] = {keyOf(rs.base[3 * i], rs.base[3 * i + 1], rs.base[3 * i + 2]), std::uint32_t(i)};
+        });
+    } else {
+        rs.sorted.clear();
+        for (std::size_t i = 0; i < n; ++i)
+            if (!outside[i])
+                rs.sorted.push_back({keyOf(rs.base[3 * i], rs.base[3 * i + 1], rs.base[3 * i + 2]), std::uint32_t(i)});
+    }
+    const std::size_t inLattice = rs.sorted.size();
+    if (inLattice == 0) return false;
     tbb::parallel_sort(rs.sorted.begin(), rs.sorted.end());
     rs.cellKey.clear();
     rs.cellStart.clear();
-    for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t i = 0; i < inLattice; ++i)
         if (i == 0 || rs.sorted[i].key != rs.sorted[i - 1].key) {
             rs.cellKey.push_back(rs.sorted[i].key);
             rs.cellStart.push_back(std::uint32_t(i));
         }
-    rs.cellStart.push_back(std::uint32_t(n));
+    rs.cellStart.push_back(std::uint32_t(inLattice));
     const std::size_t cells = rs.cellKey.size();
 
     // The lattice nodes any vorton reaches: each support cell's 4 x 4 x 4 nodes, in key order. A box of at
@@ -212,7 +234,8 @@ bool BuildLattice(const Settings& set, const VortonSet& s, RemeshScratch& rs, do
             const float x[3] = {s.pos.x[p], s.pos.y[p], s.pos.z[p]};
             for (int a = 0; a < 3; ++a)
                 for (int d = 0; d < 4; ++d)
-                    rs.weights[13 * p + 4 * a + d] = M4Prime((float(rs.base[3 * p + a] + d) * hf - x[a]) * invH);
+                    rs.weights[13 * p + 4 * a + d] =
+                        rs.flat[a] ? (d == 1 ? 1.0f : 0.0f) : M4Prime((float(rs.base[3 * p + a] + d) * hf - x[a]) * invH);
             const float r = s.radius[p];
             rs.weights[13 * p + 12] = float(4.0 / 3.0 * kPi) * r * r * r;
         }
@@ -279,6 +302,7 @@ bool BuildLattice(const Settings& set, const VortonSet& s, RemeshScratch& rs, do
         const double c = double(set.remeshFilter) / 16.0;
         const std::uint64_t stride[3] = {1, span[0], span[0] * span[1]};
         for (int ax = 0; ax < 3; ++ax) {
+            if (rs.flat[ax]) continue;
             rs.filtered.resize(m);
             ParallelChunks(m, 1024, [&](std::size_t b, std::size_t e) {
                 for (std::size_t q = b; q < e; ++q) {
@@ -325,7 +349,7 @@ bool BuildLattice(const Settings& set, const VortonSet& s, RemeshScratch& rs, do
             for (std::size_t q = b; q < e; ++q) {
                 const std::uint64_t key = rs.nodeKey[q];
                 const RemeshScratch::Node nd = nodeOf(key);
-                const Vec3 x{float(nd.i) * hf, float(nd.j) * hf, float(nd.k) * hf};
+                const Vec3 x = rs.NodePosition(nd, hf);
                 if (jac && vc->velocityGrid.Contains(x)) {
                     InterpolateJacobian(vc->velocityGrid, vc->nodeJacobian, x, J);
                     rs.strain[q] = float(set.sfsModel == SfsModel::Wale ? WaleRate(J) : SmagorinskyRate(J));
@@ -414,8 +438,24 @@ RemeshReport Remesh(const Settings& set, VortonSet& s, RemeshScratch& rs, float 
         h = std::max(h, state->spacing);
     }
     std::size_t kept = 0;
+    rs.outside.clear();
     for (int attempt = 0;; ++attempt) {
-        if (!BuildLattice(set, s, rs, h, sfsTime, vc)) {
+        if (!BuildLattice(set, s, rs, h, sfsTime, vc, rs.outside)) {
+            // Spread beyond the addressable lattice (a stray vorton far from the rest): the vortons outside
+            // the velocity grid, which the grid fit already left to direct summation as outliers, stay as
+            // they are and the bulk is remeshed; when that fails too, nobody is.
+            if (rs.outside.empty() && vc && vc->grid.NodeCount() > 0) {
+                rs.outside.resize(n);
+                std::size_t out = 0;
+                for (std::size_t i = 0; i < n; ++i) {
+                    rs.outside[i] = vc->grid.Contains(s.pos.get(i)) ? 0 : 1;
+                    out += rs.outside[i];
+                }
+                if (out > 0 && out < n) {
+                    --attempt;
+                    continue;
+                }
+            }
             rep.skipped = n;
             return rep;
         }
@@ -432,7 +472,11 @@ RemeshReport Remesh(const Settings& set, VortonSet& s, RemeshScratch& rs, float 
     rep.nodes = m;
     // A fixed capacity (or the growth cap after the last coarsening) bounds the population: the weakest
     // kept nodes (by vorticity) go first.
-    const std::size_t cap = std::min<std::size_t>(set.maxVortons ? set.maxVortons : SIZE_MAX, allowed);
+    std::size_t outliers = 0;
+    for (std::uint8_t f : rs.outside) outliers += f;
+    rep.skipped = outliers;
+    const std::size_t cap = std::min<std::size_t>(
+        set.maxVortons ? set.maxVortons - std::min<std::size_t>(outliers, set.maxVortons) : SIZE_MAX, allowed);
     if (kept > cap) {
         rs.order.clear();
         for (std::size_t q = 0; q < m; ++q)
@@ -457,15 +501,27 @@ RemeshReport Remesh(const Settings& set, VortonSet& s, RemeshScratch& rs, float 
     // Volume of the new vortons in the units the kernels use (4/3 pi r^3 with the float radius), so that
     // omega V reproduces alpha.
     const double newVol = 4.0 / 3.0 * kPi * double(radius) * radius * radius;
-    s.MakeReplacement(rs.next, kept);
+    s.MakeReplacement(rs.next, kept + outliers);
     VortonSet& o = rs.next;
+    if (outliers > 0) {  // after the lattice's vortons, as they were (every state channel)
+        std::size_t t = kept;
+        for (std::size_t i = 0; i < n; ++i) {
+            if (!rs.outside[i]) continue;
+            o.ForEachPresent([&](int c, const ChannelInfo& info, ChannelArrays a) {
+                if (info.kind != ChannelKind::kState) return;
+                const ChannelArrays from = s.Arrays(c);
+                for (int k = 0; k < a.components; ++k) (*a.c[k])[t] = (*from.c[k])[i];
+            });
+            ++t;
+        }
+    }
     ParallelChunks(kept, 1024, [&](std::size_t b, std::size_t e) {
         for (std::size_t t = b; t < e; ++t) {
             const std::uint32_t q = rs.index[t];
             const std::uint64_t key = rs.nodeKey[q];
             const auto [i, j, k] = rs.NodeOf(key);
             const NodeSum& v = rs.sums[q];
-            o.pos.set(t, {float(i) * hf, float(j) * hf, float(k) * hf});
+            o.pos.set(t, rs.NodePosition({i, j, k}, hf));
             o.vort.set(t, {float(v.a[0] / newVol), float(v.a[1] / newVol), float(v.a[2] / newVol)});
             o.radius[t] = radius;
             const double iw = v.w > 0 ? 1.0 / v.w : 0.0;
@@ -484,7 +540,7 @@ RemeshReport Remesh(const Settings& set, VortonSet& s, RemeshScratch& rs, float 
     });
     s.Replace(rs.next);  // the heat residual and the jerk history restart (their remesh policy)
     rep.ran = true;
-    rep.after = kept;
+    rep.after = kept + outliers;
     return rep;
 }
 

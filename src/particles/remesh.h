@@ -74,6 +74,7 @@ struct RemeshScratch {
     std::vector<std::array<double, 3>> filtered, filteredScalars;
     std::vector<std::array<double, 6>> small, smallPass;  ///< Small-scale part of the SFS model (vms).
     std::vector<float> strain;        ///< |S| per lattice node (the SFS model, remesh_sfs.h).
+    std::vector<std::uint8_t> outside;  ///< Per vorton: 1 = left out of the lattice (an outlier), or empty.
     VortonSet next;                   ///< The population being built.
 
     /// The lattice box of the current remesh: node (i, j, k) has key ((k - lo_z) span_y + j - lo_y) span_x
@@ -89,6 +90,14 @@ struct RemeshScratch {
     Node NodeOf(std::uint64_t key) const {
         return Node{std::int64_t(key % span[0]) + lo[0], std::int64_t((key / span[0]) % span[1]) + lo[1],
                     std::int64_t(key / (span[0] * span[1])) + lo[2]};
+    }
+    /// Per axis: every vorton of this remesh at one coordinate, flatAt (a planar sheet; the lattice is 2-D).
+    bool flat[3] = {false, false, false};
+    float flatAt[3] = {0.0f, 0.0f, 0.0f};
+    /// Position of a node: (i h, j h, k h), the sheet's coordinate on a flat axis.
+    Vec3 NodePosition(const Node& n, float h) const {
+        return {flat[0] ? flatAt[0] : float(n.i) * h, flat[1] ? flatAt[1] : float(n.j) * h,
+                flat[2] ? flatAt[2] : float(n.k) * h};
     }
     /// Key -> index of the lattice node (nodeKey) or support cell (cellKey), -1 when absent: a dense
     /// table over the box when the box is small (the common case: O(1) lookups), a binary search otherwise.

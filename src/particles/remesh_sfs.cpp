@@ -38,6 +38,7 @@ void SmallScalePart(RemeshScratch& rs, const std::uint64_t span[3], bool scalars
         }
     });
     for (int ax = 0; ax < 3; ++ax) {
+        if (rs.flat[ax]) continue;  // a planar sheet: F is the identity across it
         ParallelChunks(m, 1024, [&](std::size_t b, std::size_t e) {
             for (std::size_t q = b; q < e; ++q) {
                 const std::uint64_t key = rs.nodeKey[q];
@@ -90,6 +91,7 @@ void SubgridDiffusion(RemeshScratch& rs, const std::uint64_t span[3], double h, 
             const NodeSum& sq = rs.sums[q];
             std::array<double, 3> d = {0.0, 0.0, 0.0}, ds = {0.0, 0.0, 0.0};
             for (int ax = 0; ax < 3; ++ax) {
+                if (rs.flat[ax]) continue;  // no flux off a planar sheet
                 const std::uint64_t coord = (key / stride[ax]) % span[ax];
                 for (int side = -1; side <= 1; side += 2) {
                     if ((side < 0 && coord == 0) || (side > 0 && coord + 1 >= span[ax])) continue;

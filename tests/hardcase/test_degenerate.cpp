@@ -38,10 +38,13 @@ TEST(HardDegenerate, SingleVortonStaysExactlyWhereItIs) {
     // vorton are symmetric and interpolate to 0), so position and vorticity keep their bits: every method,
     // with stretching and PSE (nothing to exchange with) on. Poisson is the exception: the trilinear splat
     // of a vorton off the nodes is not symmetric about it, so the solved field has a small self-velocity.
+    // The classic pipeline: a remesh (the defaults) spreads the lone vorton into a lattice blob, which is
+    // not degenerate any more (below).
     const VortonDesc v{{0.3f, -0.2f, 0.1f}, {1.0f, 2.0f, 3.0f}, 0.1f};
     for (VelocityMethod m : {VelocityMethod::DirectVortons, VelocityMethod::DirectGrid, VelocityMethod::TreeGrid,
                              VelocityMethod::TreeVortons, VelocityMethod::Poisson}) {
         Settings s = hard::Robust(1);
+        UseClassicDevices(&s);
         s.velocityMethod = m;
         auto sim = test::MakeSim(s, {v}, {{0.5f, 0.5f, 0.5f}});
         const hard::Outcome o = hard::Run(*sim, 1.0f / 30, hard::kMinSteps);
@@ -57,6 +60,22 @@ TEST(HardDegenerate, SingleVortonStaysExactlyWhereItIs) {
         EXPECT_TRUE(w == v.vorticity) << ToString(m);
         hard::Report(std::string("single-vorton/") + ToString(m), o, hard::Kv("drift_m", drift));
     }
+    // The defaults: remeshed into a blob of parallel vorticity on the lattice, which turns about its axis
+    // but goes nowhere and keeps its total vorticity (M4' conserves it; the drop takes the faint rim).
+    auto sim = test::MakeSim(hard::Robust(1), {v});
+    const Diagnostics d0 = sim->ComputeDiagnostics();
+    for (int k = 0; k < hard::kMinSteps; ++k) ASSERT_TRUE(sim->Step(1.0f / 30).ok()) << k;
+    const Diagnostics d1 = sim->ComputeDiagnostics();
+    double dw = 0, w0 = 0;
+    for (int a = 0; a < 3; ++a) {
+        dw += std::pow(d1.totalVorticity[a] - d0.totalVorticity[a], 2);
+        w0 += std::pow(d0.totalVorticity[a], 2);
+    }
+    const double centroid = Length(Vec3{float(d1.centroid[0]), float(d1.centroid[1]), float(d1.centroid[2])} - v.position);
+    EXPECT_LT(centroid, 1e-3);  // measured 0
+    EXPECT_LT(std::sqrt(dw / w0), 1e-5);  // measured 0
+    std::printf("HARDCASE case=single-vorton/defaults vortons=%zu centroid_drift_m=%.3g vorticity_drift=%.3g\n",
+                sim->VortonCount(), centroid, std::sqrt(dw / w0));
 }
 
 TEST(HardDegenerate, CoincidentVortonsStayFiniteAndBounded) {
@@ -65,8 +84,12 @@ TEST(HardDegenerate, CoincidentVortonsStayFiniteAndBounded) {
     // no magnitude may grow and total vorticity is conserved. 1000 at one point is ~100x denser than a
     // lattice: before the PSE crowding fix (pse.cpp) the explicit exchange overshot and |omega| grew 4.8 ->
     // 260 in 500 steps while oscillating.
+    // The classic pipeline: a remesh (the defaults) spreads them onto the lattice, where they are coincident
+    // no more (an ordinary blob).
+    Settings s = hard::Robust();
+    UseClassicDevices(&s);
     for (int n : {2, 1000}) {
-        auto sim = test::MakeSim(hard::Robust(), Coincident(n));
+        auto sim = test::MakeSim(s, Coincident(n));
         const double w0 = MaxVorticity(*sim);
         const Diagnostics d0 = sim->ComputeDiagnostics();
         double wmax = 0;
@@ -107,8 +130,10 @@ TEST(HardDegenerate, EmptyScene) {
 TEST(HardDegenerate, FlatDomain) {
     // A Gaussian vortex patch in the plane z = 0 with vorticity along z: the grid collapses its z axis.
     // Everything stays planar bit for bit: u_z = a_x s_y - a_y s_x = 0 exactly, so positions keep z = 0, the
-    // stretching (grad u)^T omega = omega_z du_z/dx_a = 0 and PSE only exchanges omega_z. Total
-    // circulation is conserved by PSE to round-off.
+    // stretching (grad u)^T omega = omega_z du_z/dx_a = 0 and PSE only exchanges omega_z; the remesh sees a
+    // flat axis and keeps the sheet in its plane (remesh.cpp). With the classic pipeline (no remeshing) the
+    // total circulation is conserved by PSE to round-off; the defaults' population control drops the
+    // diffusing patch's faint rim at each remesh (measured: 42 % of the circulation in 500 steps, 17 s).
     std::vector<VortonDesc> v;
     const float spacing = 0.05f, delta = 0.3f;
     for (int i = -18; i <= 18; ++i)
@@ -121,18 +146,26 @@ TEST(HardDegenerate, FlatDomain) {
             d.radius = 0.62f * spacing;
             v.push_back(d);
         }
-    auto sim = test::MakeSim(hard::Robust(), v);
-    const Diagnostics d0 = sim->ComputeDiagnostics();
-    const hard::Outcome o = hard::Run(*sim, 1.0f / 30, hard::kMinSteps, false, [&](int) {
-        const Vec3Span p = sim->VortonPositions(), w = sim->VortonVorticity(), u = sim->VortonVelocities();
-        for (std::size_t i = 0; i < p.size(); ++i) {
-            ASSERT_EQ(p.z[i], 0.0f) << i;
-            ASSERT_EQ(u.z[i], 0.0f) << i;
-            ASSERT_TRUE(w.x[i] == 0.0f && w.y[i] == 0.0f) << i;
-        }
-    });
-    const Diagnostics d1 = sim->ComputeDiagnostics();
-    const double rel = std::fabs(d1.totalVorticity[2] - d0.totalVorticity[2]) / std::fabs(d0.totalVorticity[2]);
-    EXPECT_LT(rel, 1e-5);  // float sums of ~900 exchanges per step; measured ~1e-7
-    hard::Report("flat-2d", o, "vortons=" + std::to_string(v.size()) + " " + hard::Kv("circulation_drift", rel));
+    for (bool classic : {false, true}) {
+        Settings s = hard::Robust();
+        if (classic) UseClassicDevices(&s);
+        auto sim = test::MakeSim(s, v);
+        const Diagnostics d0 = sim->ComputeDiagnostics();
+        const hard::Outcome o = hard::Run(*sim, 1.0f / 30, hard::kMinSteps, false, [&](int) {
+            const Vec3Span p = sim->VortonPositions(), w = sim->VortonVorticity(), u = sim->VortonVelocities();
+            for (std::size_t i = 0; i < p.size(); ++i) {
+                ASSERT_EQ(p.z[i], 0.0f) << i;
+                ASSERT_EQ(u.z[i], 0.0f) << i;
+                ASSERT_TRUE(w.x[i] == 0.0f && w.y[i] == 0.0f) << i;
+            }
+        });
+        const Diagnostics d1 = sim->ComputeDiagnostics();
+        const double rel = std::fabs(d1.totalVorticity[2] - d0.totalVorticity[2]) / std::fabs(d0.totalVorticity[2]);
+        if (classic)
+            EXPECT_LT(rel, 1e-5);  // float sums of ~900 exchanges per step; measured ~1e-7
+        else
+            EXPECT_LT(rel, 0.6);  // the population control's loss, measured 0.42
+        hard::Report(classic ? "flat-2d-classic" : "flat-2d", o,
+                     "vortons=" + std::to_string(sim->VortonCount()) + " " + hard::Kv("circulation_drift", rel));
+    }
 }

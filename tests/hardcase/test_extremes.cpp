@@ -13,11 +13,13 @@ using namespace vorton;
 
 namespace {
 
-// |omega|-weighted centroid of the first n vortons.
-Vec3 Centroid(const Simulation& sim, std::size_t n) {
+// |omega|-weighted centroid of the ring: the vortons within 1 km of the origin (remeshing renumbers them,
+// so not by id; the outlier below is 1e6 m away).
+Vec3 Centroid(const Simulation& sim) {
     const Vec3Span p = sim.VortonPositions(), w = sim.VortonVorticity();
     double c[3] = {0, 0, 0}, wsum = 0;
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (Length(p[i]) > 1e3f) continue;
         const double m = Length(w[i]);
         for (int a = 0; a < 3; ++a) c[a] += m * p[i][a];
         wsum += m;
@@ -55,15 +57,24 @@ TEST(HardExtremes, FarOutlierLeavesTheRingAlone) {
     far.radius = 0.1f;
     withOutlier.push_back(far);
     auto sim = test::MakeSim(hard::Robust(), withOutlier);
-    const Vec3 c0 = Centroid(*alone, ring.size());
+    const Vec3 c0 = Centroid(*alone);
     const hard::Outcome oa = hard::Run(*alone, 1.0f / 30, hard::kMinSteps);
     const hard::Outcome o = hard::Run(*sim, 1.0f / 30, hard::kMinSteps);
-    const Vec3 da = Centroid(*alone, ring.size()) - c0, dw = Centroid(*sim, ring.size()) - c0;
+    const Vec3 da = Centroid(*alone) - c0, dw = Centroid(*sim) - c0;
     const double change = Length(dw - da) / Length(da);
     EXPECT_LT(change, 0.01) << "alone moved " << Length(da) << " m, with the outlier " << Length(dw) << " m";
     EXPECT_GT(Length(da), 1.0f);  // the ring does travel (~0.6 m/s for 16.7 s)
-    const Vec3 farNow = sim->VortonPositions()[ring.size()];
-    EXPECT_LT(Length(farNow - far.position), 1e-3f);  // alone out there: no self-induced motion
+    // Alone out there: no self-induced motion, and the remesh left it as it was (it remeshes the bulk).
+    const Vec3Span p = sim->VortonPositions();
+    std::size_t farCount = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if (Length(p[i]) > 1e3f) {
+            ++farCount;
+            EXPECT_LT(Length(p[i] - far.position), 1e-3f);
+            // Stretched by the ring's field 1e6 m away (|grad u| ~ 1e-19 /s): unchanged but for that.
+            EXPECT_LT(Length(sim->VortonVorticity()[i] - far.vorticity), 1e-6f);
+        }
+    EXPECT_EQ(farCount, 1u);
     hard::Report("outlier-1e6", o,
                  hard::Kv("ring_motion_change", change) + " " + hard::Kv("ring_displacement_m", Length(da)) + " " +
                      hard::Kv("alone_energy_max_ratio", oa.energyMaxRatio));
@@ -110,6 +121,10 @@ TEST(HardExtremes, TenTimesTheStabilityLimitIsSubStepped) {
     // sub-steps at first, fewer as viscosity smooths the core) it is 17 % short (19.6 m; the limits are for
     // stability, Euler at |grad u| dt = 1 still loses accuracy), and it stays bounded for 500 steps.
     Settings s = hard::Robust();
+    // Euler's spiral-out is what sub-stepping must stop: the classic pipeline. (With the defaults' midpoint
+    // and a remesh every 5 steps, measured: sub-stepped 1.73x the reference travel, unsplit 1.23x; the
+    // remesh interval counts steps, so the reference at dt0 remeshes 10x as often per second.)
+    UseClassicDevices(&s);
     s.viscosity = 0.02f;  // keeps this 300-vorton ring physically stable over 880 s (500 x 10 dt0)
     const std::vector<VortonDesc> ring = test::StandardRing(300);
     auto probe = test::MakeSim(s, ring);
@@ -120,7 +135,7 @@ TEST(HardExtremes, TenTimesTheStabilityLimitIsSubStepped) {
     });
     const float dt0 = float(std::min(s.substepCfl * e.cell / e.speed, s.substepGradient / e.gradient));
     const float dt = 10 * dt0;
-    auto travel = [&](Simulation& sim) { return Centroid(sim, ring.size()).z - Centroid(*probe, ring.size()).z; };
+    auto travel = [&](Simulation& sim) { return Centroid(sim).z - Centroid(*probe).z; };
     auto ref = test::MakeSim(s, ring);
     hard::Run(*ref, dt0, hard::kMinSteps);
     const double refTravel = travel(*ref);
@@ -150,16 +165,17 @@ TEST(HardExtremes, ZeroViscosityFor5000Steps) {
     // (measured; see docs/robustness.md) - a limitation of the particle discretisation without remeshing
     // or viscosity, not of the time step.
     Settings s = hard::Robust();
+    UseClassicDevices(&s);  // bit-for-bit vorticity: nothing remeshes, relaxes or models subgrid scales
     s.viscosity = 0.0f;
     s.stretching = false;
     const std::vector<VortonDesc> ring = test::StandardRing(300);
     auto sim = test::MakeSim(s, ring);
-    const Vec3 c0 = Centroid(*sim, ring.size());
+    const Vec3 c0 = Centroid(*sim);
     float lastZ = c0.z;
     int stalls = 0;
     const hard::Outcome o = hard::Run(*sim, 1.0f / 30, 5000, false, [&](int k) {
         if (k % 500 != 0) return;
-        const float z = Centroid(*sim, ring.size()).z;
+        const float z = Centroid(*sim).z;
         stalls += z - lastZ < 0.5f ? 1 : 0;  // the ring moves ~0.6 m/s: > 5 m per 500 steps
         lastZ = z;
     });

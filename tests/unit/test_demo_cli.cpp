@@ -121,19 +121,34 @@ TEST(DemoCli, EveryHelpFlagTakesEffectOrSaysWhy) {
     refused("--poisson-bc tight", "--poisson-bc tight: velocity is tree-grid; only poisson");
     changesHash("--regrid", "--regrid pic");
     refused("--regrid pic --velocity tree-vortons", "--regrid pic: velocity is tree-vortons");
-    changesHash("--long-run", "--long-run");  // the preset (vorton::UseLongRunDevices)
+    // The presets: the defaults are the long-run configuration, so --long-run acts on a scene that chose
+    // otherwise (here the classic pipeline, scene key "classic") and is refused where it would do nothing.
+    changesHash("--classic", "--classic");  // vorton::UseClassicDevices
+    refused("--classic --long-run", "--classic and --long-run: choose one preset");
+    refused("--long-run", "--long-run: the scene already runs the long-run configuration (the defaults)");
+    {
+        const std::string file = dir + "/classic_ring.json";
+        std::ofstream(file) << R"({"name": "classic-ring", "simulation": {"dt": 0.033333333, "classic": true},
+            "vortons": [{"type": "ring", "radius": 1.0, "core_radius": 0.2, "profile": "gaussian",
+                         "circulation": 4.0, "count": 300}],
+            "tracers": [{"type": "box", "min": [-1.5, -1.5, -0.4], "max": [1.5, 1.5, 0.4], "count": 200}]})";
+        const std::string classic = "--scene " + file + " --quiet --steps 3 --no-render --hash";
+        const std::string classicHash = Hash(RunCli(classic));
+        changesHash("--long-run", "--long-run", classic, &classicHash);
+        refused("--classic", "--classic: the scene already runs the classic pipeline", classic);
+    }
     {
         // At the scene's 4000 vortons (at 300 the core is already within 1.5 lattice spacings: nothing to
-        // account for, distributions.cpp).
+        // account for, distributions.cpp); auto is on with remeshing (the defaults), so "off" acts.
         const std::string full = kRing + " --tracers 200 --steps 1 --no-render --hash";
         const std::string fullHash = Hash(RunCli(full));
-        changesHash("--core-accounting", "--core-accounting on", full, &fullHash);  // auto: off without remeshing
+        changesHash("--core-accounting", "--core-accounting off", full, &fullHash);
     }
     refused("--core-accounting sideways", "--core-accounting sideways: expected on, off or auto");
     refused("--core-accounting on", "--core-accounting on: the scene has no Gaussian ring or tube",
             "--scene projectile --quiet --no-render --steps 1 --vortons 300 --tracers 200");
     changesHash("--integrator", "--integrator midpoint");
-    changesHash("--integrator", "--integrator vorton-midpoint");
+    changesHash("--integrator", "--integrator euler");  // the defaults: vorton-midpoint
     changesHash("--remesh", "--remesh 1");
     {
         const std::string remeshBase = kSim + " --remesh 1";
@@ -143,15 +158,16 @@ TEST(DemoCli, EveryHelpFlagTakesEffectOrSaysWhy) {
         changesHash("--remesh-drop", "--remesh-drop 0.05", remeshBase, &remeshHash);
         changesHash("--remesh-filter", "--remesh-filter 1", remeshBase, &remeshHash);
         changesHash("--remesh-growth", "--remesh-growth 1", remeshBase, &remeshHash);
-        changesHash("--smagorinsky", "--smagorinsky 0.17", remeshBase, &remeshHash);
-        refused("--remesh-filter 1", "--remesh-filter 1: remeshing is off in this scene; turn it on with --remesh K");
+        changesHash("--smagorinsky", "--smagorinsky 0.3", remeshBase, &remeshHash);  // default 0.17
+        refused("--remesh-filter 1", "--remesh-filter 1: remeshing is off in this scene; turn it on with --remesh K",
+                kSim + " --remesh 0");
         const std::string sfsBase = remeshBase + " --smagorinsky 0.5";
         const std::string sfsHash = Hash(RunCli(sfsBase));
         changesHash("--sfs-model", "--sfs-model wale", sfsBase, &sfsHash);
         changesHash("--sfs-model", "--sfs-model vms", sfsBase, &sfsHash);
-        refused("--sfs-model wale", "--sfs-model wale: the SFS model is off in this scene", remeshBase);
+        refused("--sfs-model wale", "--sfs-model wale: the SFS model is off in this scene", remeshBase + " --smagorinsky 0");
     }
-    changesHash("--relaxation", "--relaxation 0.3");
+    changesHash("--relaxation", "--relaxation 0.5");  // default 0.3
     refused("--relaxation 0.3 --velocity direct-vortons", "--relaxation 0.3: velocity is direct-vortons");
     changesHash("--viscosity", "--viscosity 0.1");
     changesHash("--heat", "--heat");  // the temperature channel is part of the state

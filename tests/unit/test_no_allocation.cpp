@@ -3,7 +3,10 @@
 // count allocations (from any thread) while a warmed-up simulation steps: tree-grid with tracers,
 // stretching and PSE; the Poisson path (splat, multigrid, free-space boundary); and fire with two dynamic
 // bodies (tracer scalars, body flows, contacts). The warm-up lets the scratch buffers reach the sizes the
-// scene needs (contact lists grow while the ring moves into the bodies); after it the count must be 0.
+// scene needs (contact lists grow while the ring moves into the bodies; the remeshed population grows to
+// its cap, remeshGrowth x the first count, in about 100 steps); after it the count must be 0. Measured
+// with the defaults: 61 allocations in 10 steps after a 10-step warm-up, 17 after 50, 0 after 150 (fire
+// with bodies: 13 after 60, 0 after 150).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -63,6 +66,8 @@ long AllocationsInSteps(const Settings& s, bool fire, int warm, int steps) {
     return gAllocations.load();
 }
 
+constexpr int kWarm = 150;  // steps (5 s): the population has reached the remesh's growth cap
+
 Settings Base() {
     Settings s;
     s.threads = 2;
@@ -73,14 +78,14 @@ Settings Base() {
 }
 
 TEST(NoAllocation, WarmTreeGridStepWithTracers) {
-    EXPECT_EQ(AllocationsInSteps(Base(), false, 10, 10), 0);
+    EXPECT_EQ(AllocationsInSteps(Base(), false, kWarm, 10), 0);
 }
 
 TEST(NoAllocation, WarmPoissonStep) {
     Settings s = Base();
     s.velocityMethod = VelocityMethod::Poisson;
     s.poissonBoundary = PoissonBoundary::FreeSpace;
-    EXPECT_EQ(AllocationsInSteps(s, false, 10, 10), 0);
+    EXPECT_EQ(AllocationsInSteps(s, false, kWarm, 10), 0);
 }
 
 TEST(NoAllocation, WarmFireStepWithTwoBodies) {
@@ -88,7 +93,7 @@ TEST(NoAllocation, WarmFireStepWithTwoBodies) {
     s.heat = true;
     s.buoyancy = true;
     s.combustion = true;
-    EXPECT_EQ(AllocationsInSteps(s, true, 60, 10), 0);
+    EXPECT_EQ(AllocationsInSteps(s, true, kWarm, 10), 0);
 }
 
 }  // namespace

@@ -159,6 +159,7 @@ TEST(ParticleSets, PresenceFollowsTheSettingsAndReserveCoversIt) {
     detail::VortonSet v;
     Settings plain;
     plain.trackJerk = false;
+    plain.integrator = Integrator::Euler;  // the defaults' vorton-midpoint has its predictor scratch
     v.Configure(plain);
     v.Reserve(64);
     v.ForEachChannel([&](int c, const ChannelInfo& info, ChannelArrays a) {

@@ -230,7 +230,7 @@ TEST(Scenes, BadEmitterInputNamesTheJsonPath) {
 TEST(Scenes, CliRunsAnEmitterScene) {
     const std::string stats = "/tmp/vorton_test_scenes_" + std::to_string(::getpid()) + ".jsonl";
     const test::CliResult r =
-        test::RunCli("--scene candle --steps 6 --no-render --quiet --hash --stats " + stats);
+        test::RunCli("--scene candle --steps 6 --remesh 0 --no-render --quiet --hash --stats " + stats);  // emission only
     if (r.exitCode == -1) GTEST_SKIP() << "vorton-demo not built";
     ASSERT_EQ(r.exitCode, 0) << r.err;
     std::ifstream f(stats);

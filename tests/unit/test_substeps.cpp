@@ -113,10 +113,12 @@ TEST(Substeps, CountFollowsTheDocumentedLimits) {
 TEST(Substeps, SplitStepEqualsTheSubStepsTakenByHand) {
     // Stages 1-7 run n times with dt/n; the first sub-step reuses the step's first evaluation, which is
     // what a plain step of dt/n computes too. So the particles match n plain steps bit for bit (jerk and
-    // emission, once per step, do not move particles here).
-    for (Integrator integ : {Integrator::Euler, Integrator::Midpoint}) {
+    // emission, once per step, do not move particles here; nor does the remesh, once per step after the
+    // sub-steps, which by hand would run at every sub-step: off here).
+    for (Integrator integ : {Integrator::Euler, Integrator::Midpoint, Integrator::VortonMidpoint}) {
         Settings s = RingSettings();
         s.integrator = integ;
+        s.remeshInterval = 0;
         s.viscosity = 0.01f;
         s.adaptiveSubsteps = true;
         std::vector<Vec3> tracers;

@@ -14,6 +14,7 @@ namespace vorton::test {
 
 Settings BasicSettings(VelocityMethod method, int threads) {
     Settings s;
+    UseClassicDevices(&s);  // the stage under test alone: no remeshing, SFS or relaxation, Euler
     s.velocityMethod = method;
     s.viscosity = 0.0f;
     s.stretching = false;

@@ -12,7 +12,8 @@
 
 namespace vorton::test {
 
-/// Settings for a scene-free test: inviscid, no stretching unless asked, the given method.
+/// Settings for a scene-free test of a stage: inviscid, no stretching unless asked, the classic pipeline (Euler,
+/// none of the long-run devices: UseClassicDevices), the given method.
 Settings BasicSettings(VelocityMethod method, int threads = 1);
 
 /// A Gaussian ring R = 1, delta = 0.2, Gamma = 4 along +z through the origin with ~count vortons.

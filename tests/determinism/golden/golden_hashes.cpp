@@ -41,11 +41,12 @@ struct Case {
 
 // Options: "-" or a comma list of integrator=NAME, substeps (adaptive sub-stepping on), restore=K (save a
 // snapshot after step K, restore it into a new simulation, run the rest there; the uninterrupted run must
-// give the same hash), longrun (the long-run configuration of docs/robustness.md, vorton::UseLongRunDevices:
-// vorton-midpoint, remesh every 5 steps with growth cap 2, relaxation 0.3, Smagorinsky 0.17).
+// give the same hash), classic (the seed's pipeline without the long-run devices, vorton::UseClassicDevices:
+// Euler, no remeshing, SFS or relaxation). Without them a case runs the library defaults.
 struct Options {
+    bool hasIntegrator = false;
     Integrator integrator = Integrator::Euler;
-    bool longRun = false;
+    bool classic = false;
     bool substeps = false;
     int restoreAt = -1;
 };
@@ -67,9 +68,10 @@ bool ParseOptions(const Case& c, const std::string& where, Options* o) {
     for (std::string item; std::getline(ss, item, ',');) {
         if (item == "substeps") {
             o->substeps = true;
-        } else if (item == "longrun") {
-            o->longRun = true;
+        } else if (item == "classic") {
+            o->classic = true;
         } else if (item.rfind("integrator=", 0) == 0) {
+            o->hasIntegrator = true;
             if (!Parse(item.substr(11), &o->integrator))
                 return Fail(where + ": options: unknown integrator '" + item.substr(11) + "'");
         } else if (item.rfind("restore=", 0) == 0) {
@@ -78,7 +80,7 @@ bool ParseOptions(const Case& c, const std::string& where, Options* o) {
                 return Fail(where + ": options: restore=" + item.substr(8) + " must be in [1, steps)");
         } else {
             return Fail(where + ": options: unknown option '" + item +
-                        "' (integrator=NAME, substeps, restore=K, longrun)");
+                        "' (integrator=NAME, substeps, restore=K, classic)");
         }
     }
     return true;
@@ -115,8 +117,8 @@ std::string RunCase(const Case& c, int threads, const std::string& where) {
     if (!st.ok()) return Error(where + ": scene: " + st.message);
     if (!Parse(c.method, &scene.settings.velocityMethod))
         return Error(where + ": unknown method '" + c.method + "'");
-    scene.settings.integrator = o.integrator;
-    if (o.longRun) UseLongRunDevices(&scene.settings);
+    if (o.classic) UseClassicDevices(&scene.settings);
+    if (o.hasIntegrator) scene.settings.integrator = o.integrator;
     scene.settings.adaptiveSubsteps = scene.settings.adaptiveSubsteps || o.substeps;
     scene.settings.threads = threads;
     auto make = [&]() {
