@@ -4,9 +4,9 @@
 #
 # soak (issue 14's long runs; needs the bench's measure library, so only with VORTON_BUILD_BENCH): every
 # built-in scene for >= 3000 steps and the end-to-end ring-speed / leapfrog-period regressions. The
-# defaults' runs (test_soak, test_trajectory_regression) are DISABLED until the defaults meet issue 14 (most
-# scenes still turn non-finite with them; see tests/soak/), so the tree stays green; the long-run
-# configuration's (test_soak_long_run, test_trajectory_long_run) are enabled. Enable with `cmake -DVORTON_SOAK_DISABLED=OFF` (then `ctest -L soak`), or run
+# defaults (the long-run configuration) run with their measured exceptions and bounds in test_soak_long_run
+# and test_trajectory_long_run, enabled; issue 14's strict targets (test_soak without exceptions,
+# test_trajectory_regression's 3 %) are not met yet and are DISABLED, so the tree stays green. Enable with `cmake -DVORTON_SOAK_DISABLED=OFF` (then `ctest -L soak`), or run
 # ./build/tests/soak_test_soak and ./build/tests/soak_test_trajectory_regression directly.
 find_package(GTest REQUIRED)
 include(GoogleTest)

@@ -38,7 +38,7 @@ extern "C" {
 #endif
 
 /** Bumped whenever a struct layout or a function signature of this header changes. */
-#define VORTON_C_ABI_VERSION 1
+#define VORTON_C_ABI_VERSION 2
 
 /* ---- Status ------------------------------------------------------------------------------------ */
 typedef int32_t vorton_status;
@@ -70,6 +70,7 @@ enum { /* settings.velocity_method */
     VORTON_VELOCITY_POISSON = 4         /**< Multigrid vector Poisson solve, u = curl A. */
 };
 enum { VORTON_INTEGRATOR_EULER = 0, VORTON_INTEGRATOR_MIDPOINT = 1, VORTON_INTEGRATOR_VORTON_MIDPOINT = 2 };
+enum { VORTON_SFS_SMAGORINSKY = 0, VORTON_SFS_WALE = 1, VORTON_SFS_VMS = 2 };
 enum { VORTON_LEAF_SUPER = 0, VORTON_LEAF_ORIGINAL = 1 };
 enum { VORTON_POISSON_TIGHT = 0, VORTON_POISSON_EXPANDED = 1, VORTON_POISSON_FREE_SPACE = 2 };
 enum { VORTON_REGRID_NONE = 0, VORTON_REGRID_PIC = 1 };
@@ -85,7 +86,7 @@ typedef struct vorton_settings {
     float poisson_tolerance;        /**< Multigrid relative residual target, (0, 1). Typical 1e-4. */
     int32_t poisson_max_cycles;     /**< V-cycles per solve, [1, 1000]. Typical 30. */
     int32_t regrid;                 /**< VORTON_REGRID_*. Typical NONE. */
-    int32_t integrator;             /**< VORTON_INTEGRATOR_*. Typical EULER. */
+    int32_t integrator;             /**< VORTON_INTEGRATOR_*. Typical VORTON_MIDPOINT (the default). */
     /* Fluid */
     float viscosity;                /**< Kinematic viscosity nu (m^2/s), >= 0; 0 disables PSE. Typical 0.01. */
     int32_t stretching;             /**< 0/1: vortex stretching and tilting. Typical 1. */
@@ -117,6 +118,16 @@ typedef struct vorton_settings {
     uint32_t max_vortons;           /**< Capacity; 0 = unlimited. */
     uint32_t max_tracers;           /**< Capacity; 0 = unlimited. */
     int32_t track_jerk;             /**< 0/1: keep 3 past positions per vorton to report jerk. Typical 1. */
+    /* Long-run regularity (the defaults; all 0 with VORTON_INTEGRATOR_EULER: the classic pipeline) */
+    int32_t remesh_interval;        /**< Remesh onto the M4' lattice every K steps, [0, 1e6]; 0 = off. Typical 5. */
+    float remesh_spacing;           /**< Lattice spacing (m), >= 0; 0 = from the vorton volume. Typical 0. */
+    float remesh_threshold;         /**< Drop nodes below this fraction of the typical node, [0, 0.1]. Typical 1e-2. */
+    float remesh_drop_fraction;     /**< Drop the weakest tail summing to this fraction, [0, 0.1]. Typical 1e-2. */
+    float remesh_growth;            /**< Growth cap g (x the first count), 0 or [1, 8]; 0 = off. Typical 2. */
+    float remesh_filter;            /**< Lattice filter s in [0, 1]. Typical 0.5. */
+    float smagorinsky;              /**< SFS eddy-viscosity constant at each remesh, [0, 1]; 0 = off. Typical 0.17. */
+    int32_t sfs_model;              /**< VORTON_SFS_*. Typical SMAGORINSKY. */
+    float relaxation;               /**< Pedrizzetti relaxation towards curl u per step, [0, 1]. Typical 0.3. */
 } vorton_settings;
 
 /** Fills *out with the library defaults (the same as vorton::Settings{}), struct_size included. */

@@ -134,7 +134,8 @@ vorton_status ToCpp(const vorton_settings& c, vorton::Settings* s) {
         BoolField("settings.heat", c.heat, &s->heat, &e) && BoolField("settings.buoyancy", c.buoyancy, &s->buoyancy, &e) &&
         BoolField("settings.combustion", c.combustion, &s->combustion, &e) &&
         BoolField("settings.adaptive_substeps", c.adaptive_substeps, &s->adaptiveSubsteps, &e) &&
-        BoolField("settings.track_jerk", c.track_jerk, &s->trackJerk, &e);
+        BoolField("settings.track_jerk", c.track_jerk, &s->trackJerk, &e) &&
+        EnumField("settings.sfs_model", c.sfs_model, 3, &s->sfsModel, &e);
     if (!ok) return Fail(VORTON_ERROR_INVALID_ARGUMENT, e);
     s->mollify = c.mollify;
     s->theta = c.theta;
@@ -162,6 +163,14 @@ vorton_status ToCpp(const vorton_settings& c, vorton::Settings* s) {
     s->threads = c.threads;
     s->maxVortons = c.max_vortons;
     s->maxTracers = c.max_tracers;
+    s->remeshInterval = c.remesh_interval;
+    s->remeshSpacing = c.remesh_spacing;
+    s->remeshThreshold = c.remesh_threshold;
+    s->remeshDropFraction = c.remesh_drop_fraction;
+    s->remeshGrowth = c.remesh_growth;
+    s->remeshFilter = c.remesh_filter;
+    s->smagorinsky = c.smagorinsky;
+    s->relaxation = c.relaxation;
     return FromStatus(vorton::Validate(*s));  // Names the first bad numeric field (C spelling).
 }
 
@@ -205,6 +214,15 @@ void ToC(const vorton::Settings& s, vorton_settings* c) {
     c->max_vortons = s.maxVortons;
     c->max_tracers = s.maxTracers;
     c->track_jerk = s.trackJerk ? 1 : 0;
+    c->remesh_interval = s.remeshInterval;
+    c->remesh_spacing = s.remeshSpacing;
+    c->remesh_threshold = s.remeshThreshold;
+    c->remesh_drop_fraction = s.remeshDropFraction;
+    c->remesh_growth = s.remeshGrowth;
+    c->remesh_filter = s.remeshFilter;
+    c->smagorinsky = s.smagorinsky;
+    c->sfs_model = std::int32_t(s.sfsModel);
+    c->relaxation = s.relaxation;
 }
 
 vorton_status CheckSim(const vorton_sim* sim, const char* function) {

@@ -48,6 +48,11 @@ static void TestDefaults(void) {
           (double)s.viscosity, (double)s.mollify, (double)s.gravity[2]);
     CHECK(s.stretching == 1 && s.heat == 0 && s.track_jerk == 1, "booleans %d %d %d", (int)s.stretching,
           (int)s.heat, (int)s.track_jerk);
+    /* The long-run configuration (vorton::UseLongRunDevices) is the default. */
+    CHECK(s.integrator == VORTON_INTEGRATOR_VORTON_MIDPOINT && s.remesh_interval == 5 && s.remesh_growth == 2.0f &&
+              s.smagorinsky == 0.17f && s.relaxation == 0.3f && s.sfs_model == VORTON_SFS_SMAGORINSKY,
+          "long-run defaults %d %d %g %g %g %d", (int)s.integrator, (int)s.remesh_interval, (double)s.remesh_growth,
+          (double)s.smagorinsky, (double)s.relaxation, (int)s.sfs_model);
     CHECK(vorton_abi_version() == VORTON_C_ABI_VERSION, "abi %u", (unsigned)vorton_abi_version());
     CHECK(strlen(vorton_version()) > 0, "empty version");
     CHECK(strcmp(vorton_status_name(VORTON_OK), "ok") == 0, "status name %s", vorton_status_name(VORTON_OK));
@@ -68,6 +73,13 @@ static void TestBadSettings(void) {
     vorton_settings_default(&s);
     s.smoke_rate = -1.0f;
     ExpectError(vorton_create(&s, &sim), VORTON_ERROR_INVALID_ARGUMENT, "settings.smoke_rate", "smoke_rate");
+    vorton_settings_default(&s);
+    s.remesh_interval = -1;
+    ExpectError(vorton_create(&s, &sim), VORTON_ERROR_INVALID_ARGUMENT, "settings.remesh_interval = -1",
+                "remesh_interval");
+    vorton_settings_default(&s);
+    s.sfs_model = 7;
+    ExpectError(vorton_create(&s, &sim), VORTON_ERROR_INVALID_ARGUMENT, "settings.sfs_model = 7", "sfs_model");
     vorton_settings_default(&s);
     s.velocity_method = 9;
     ExpectError(vorton_create(&s, &sim), VORTON_ERROR_INVALID_ARGUMENT, "settings.velocity_method = 9",

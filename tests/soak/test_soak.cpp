@@ -9,8 +9,9 @@
 // once the stability devices exist. Counts are reduced (as vorton-demo --vortons/--tracers) so that the
 // label stays within the CI budget of 5 minutes on 2 cores (Release, ctest -j2, one thread per scene);
 // emitter-only scenes have nothing to rescale. Tune here: one row per scene.
-// Today (before the stability work) most scenes turn non-finite: the label is DISABLED in
-// tests/CMakeLists.txt (VORTON_SOAK_DISABLED) until the devices are merged.
+// The defaults are the long-run configuration now, and every scene completes; four scenes still break a
+// bound (the exceptions of test_soak_long_run.cpp, which runs the same scenes with them), so these strict
+// targets stay DISABLED in tests/CMakeLists.txt (VORTON_SOAK_DISABLED).
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
-// Long runs with the long-run configuration (vorton::UseLongRunDevices, vorton-demo --long-run; issue 14):
+// Long runs with the long-run configuration, the library defaults (vorton::UseLongRunDevices; issue 14):
 // every built-in scene for >= 3000 steps (100 s at 1/30 s) at the soak label's reduced counts
 // (soak_cases.h), vorton-demo's defaults otherwise. Asserted for every scene:
 //   * the run completes without a non-finite value (or any other failed step) — issue 14, "Targets";
 // and, except for the measured exceptions in kKnown (each with its reason; docs/robustness.md):
 //   * max speed never above 5x its maximum over the first 10 s — issue 14;
 //   * unforced scenes: energy never above 1.1x the initial value — issue 14.
-// The defaults' own soak (test_soak.cpp) stays DISABLED: the defaults do not meet these targets yet.
+// The strict soak without exceptions (test_soak.cpp) stays DISABLED: four scenes do not meet it yet.
 // An exception that starts to pass is reported (remove its row); a new violation fails.
 #include <gtest/gtest.h>
 

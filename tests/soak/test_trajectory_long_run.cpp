@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
-// End-to-end trajectory regressions of the long-run configuration (`--set long-run`, cores accounted; issue
-// 14), the rows `vorton-bench trajectory --quick` measures (docs/results/trajectory_devices_quick.csv):
+// End-to-end trajectory regressions of the long-run configuration, the library defaults (`--set long-run`,
+// cores accounted; issue 14), the rows `vorton-bench trajectory --quick` measures (docs/results/trajectory_devices_quick.csv):
 // ring and thin ring over 0.5-3 s at dt 1/30, leapfrog pass-throughs and period 2 (t_2 - t_1) against the
 // converged reference. Bounds are the measured values with a margin, set so that losing a device shows:
 //   * ring: measured -8.2 % of Saffman (-11.5 % without core accounting): error in [-10 %, +3 %]; energy
 //     drift measured 12.3 %: at most 15 %;
 //   * thin ring: measured -7.6 % (-12.8 % without accounting): error in [-10 %, +3 %];
-//   * leapfrog: the period within 10 % of the reference (measured +5.7 %; the defaults' Euler: -45 %) and at
+//   * leapfrog: the period within 10 % of the reference (measured +5.7 %; the classic pipeline's Euler: -45 %) and at
 //     least the 2 pass-throughs measured within 30 s. Issue 14 asks for 3: the configuration's dissipation
 //     lets the rings merge after the second (its DISABLED target stays in test_trajectory_regression.cpp).
 // The issue's own 3 % targets (test_trajectory_regression.cpp) are not met yet and stay DISABLED.

@@ -8,8 +8,9 @@
 //     measured (docs/results/trajectory_before.csv, role=reference row). The issue names no bound for the
 //     period; 5 % is the ring's 3 % speed target widened for the two-ring interaction (the reference
 //     itself moves 0.2 % from dt 1/120 to 1/240) — to be re-measured with the stability devices.
-// Today (before the stability work) these fail (ring -31 %, thin ring -35 %, leapfrog period -45 %), so the
-// label soak is DISABLED in tests/CMakeLists.txt (VORTON_SOAK_DISABLED) until the devices are merged.
+// These fail with the classic pipeline (ring -31 %, thin ring -35 %, leapfrog period -45 %) and still with
+// the defaults (the long-run configuration: ring -8.2 %, thin ring -7.6 %, 2 pass-throughs; its regressions
+// are test_trajectory_long_run.cpp), so they stay DISABLED in tests/CMakeLists.txt (VORTON_SOAK_DISABLED).
 #include <gtest/gtest.h>
 
 #include <cmath>
