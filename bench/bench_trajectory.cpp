@@ -106,7 +106,8 @@ double CachedReference(const std::string& csv, const std::string& key) {
     std::ifstream f(csv);
     for (std::string line; std::getline(f, line);) {
         if (line.rfind("leapfrog,", 0) != 0 || line.find(key) == std::string::npos) continue;
-        const std::size_t p = line.find("period=");
+        // The measured period is the last "period=" of the params (the key's own "period=2(t2-t1)" names it).
+        const std::size_t p = line.rfind("period=");
         if (p != std::string::npos) return std::strtod(line.c_str() + p + 7, nullptr);
     }
     return std::numeric_limits<double>::quiet_NaN();

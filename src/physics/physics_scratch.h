@@ -42,6 +42,10 @@ struct PhysicsScratch {
     std::vector<std::uint32_t> outside;    ///< Vortons outside the velocity grid (analytic Jacobian).
     Vec3Array outsidePos, outsideVort, outsideRate;
     std::size_t stretchCapped = 0;         ///< Vortons whose change hit Settings::stretchLimit last step.
+    /// curl u at the vortons from the Jacobian the stretching pass interpolated (relaxation on), valid for
+    /// the relaxation of the same sub-step, which consumes it (0 for vortons outside the grid: outsideFlag).
+    Vec3Array curl;
+    bool curlValid = false;
     // PSE.
     PsePartition pse;
     float pseSigma = 0.0f;                 ///< Core width sigma of the last PSE (m).

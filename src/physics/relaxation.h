@@ -16,12 +16,14 @@
 #pragma once
 
 #include "core/particle_sets.h"
+#include "physics/physics_scratch.h"
 #include "velocity/velocity_stage.h"
 #include "vorton/settings.h"
 
 namespace vorton::detail {
 
-/// The stage (runs when Settings::relaxation > 0 and the velocity method has node velocities).
-void RelaxVorticity(const Settings& settings, VelocityContext& vc, VortonSet& vortons);
+/// The stage (runs when Settings::relaxation > 0 and the velocity method has node velocities). Reads curl u
+/// from ps when the stretching pass of the same sub-step left it there (PhysicsScratch::curl).
+void RelaxVorticity(const Settings& settings, VelocityContext& vc, VortonSet& vortons, PhysicsScratch& ps);
 
 }  // namespace vorton::detail

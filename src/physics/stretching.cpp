@@ -124,6 +124,7 @@ void KernelStretchRate(const SourceSet& src, const Vec3Array& svort, const std::
 void Stretch(const Settings& settings, VelocityContext& vc, VortonSet& vs, PhysicsScratch& ps, float dt) {
     const std::size_t n = vs.pos.size();
     ps.stretchCapped = 0;
+    ps.curlValid = false;
     if (n == 0) return;
     ps.strength.resize(n);
     ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
@@ -142,6 +143,8 @@ void Stretch(const Settings& settings, VelocityContext& vc, VortonSet& vs, Physi
         vc.hasNodeJacobian = true;
         ps.stretchRate.resize(n);
         ps.outsideFlag.assign(n, 0);
+        const bool curl = settings.relaxation > 0.0f;  // the relaxation reads the same Jacobian's curl
+        if (curl) ps.curl.resize(n);
         ParallelChunks(n, kParticleChunk, [&](std::size_t b, std::size_t e) {
             float jac[9];
             for (std::size_t i = b; i < e; ++i) {
@@ -152,8 +155,10 @@ void Stretch(const Settings& settings, VelocityContext& vc, VortonSet& vs, Physi
                 }
                 InterpolateJacobian(vc.velocityGrid, vc.nodeJacobian, x, jac);
                 ps.stretchRate.set(i, StretchRate(jac, vs.vort.get(i)));
+                if (curl) ps.curl.set(i, {jac[7] - jac[5], jac[2] - jac[6], jac[3] - jac[1]});
             }
         });
+        ps.curlValid = curl;
         ps.outside.clear();
         for (std::size_t i = 0; i < n; ++i)
             if (ps.outsideFlag[i]) ps.outside.push_back(std::uint32_t(i));

@@ -221,7 +221,7 @@ private:
         Physics(st, set.stretching, kPhaseStretching, "stretching",
                 [&] { detail::Stretch(set, s.velocity, s.vortons, s.physics, h); }) &&
             Physics(st, set.relaxation > 0.0f, kPhaseStretching, "relaxation",
-                    [&] { detail::RelaxVorticity(set, s.velocity, s.vortons); }) &&
+                    [&] { detail::RelaxVorticity(set, s.velocity, s.vortons, s.physics); }) &&
             Physics(st, set.buoyancy && set.buoyancyGain != 0.0f, kPhaseBaroclinic, "baroclinic",
                     [&] { detail::Baroclinic(set, s.velocity.grid, s.vortons, s.physics, h); }) &&
             Physics(st, set.combustion, kPhaseCombustion, "combustion",
