@@ -233,8 +233,8 @@ int RunCompare(const Options& o) {
     for (CompareRun& r : runs) {
         // Vorton path lines only: the tracked vortons (by identity, see PathSubset), no tracers.
         PathSubset subset(paths.vortonTracked);
-        auto track = [&] {
-            subset.Update(r.sim->VortonPositions(), r.sim->VortonAges(), r.sim->Time());
+        auto track = [&](bool remeshed) {
+            subset.Update(r.sim->VortonPositions(), r.sim->VortonAges(), r.sim->Time(), remeshed);
             render::FrameInput h;
             h.vortonCount = subset.Slots();
             h.vx = subset.X().data();
@@ -242,7 +242,7 @@ int RunCompare(const Options& o) {
             h.vz = subset.Z().data();
             r.renderer->PushHistory(h);
         };
-        track();
+        track(false);
         for (int k = 0; k < scene.steps; ++k) {
             const StepStatus ss = r.sim->Step(scene.dt);
             if (!ss.ok()) {
@@ -251,7 +251,7 @@ int RunCompare(const Options& o) {
                 return fail(r.setting.label + ": step " + std::to_string(k + 1) + ": " + ss.status.message,
                             ss.status.code == StatusCode::NonFinite ? 3 : 2);
             }
-            track();
+            track(ss.remeshed);
             const Diagnostics d = r.sim->ComputeDiagnostics();
             r.jerk.push_back(d.jerkValid ? float(d.jerkRms) : std::nanf(""));
             // The label's number averages the steps whose path lines are drawn.

@@ -115,7 +115,7 @@ void ViewBounds::Update(const Box& p) {
     }
 }
 
-void PathSubset::Update(const Vec3Span& pos, const Span<const float>& ages, double time) {
+void PathSubset::Update(const Vec3Span& pos, const Span<const float>& ages, double time, bool replaced) {
     const int n = int(pos.size());
     const int slots = int(mSlot.size());
     mFresh.assign(mSlot.size(), 0);
@@ -127,6 +127,26 @@ void PathSubset::Update(const Vec3Span& pos, const Span<const float>& ages, doub
         ages.size() == pos.size() && n > 0 && (first || mPrevAge.size() == mPrevPos[0].size());
     mStarted = true;
     if (first) {
+    } else if (replaced) {
+        // A remesh replaced the population: the vorticity a slot's particle carried is now on the lattice
+        // nodes around it, so the slot follows the nearest new particle (the first of equal distances).
+        for (int& idx : mSlot) {
+            if (idx < 0 || idx >= prevN) {
+                idx = -1;
+                continue;
+            }
+            const float p[3] = {mPrevPos[0][std::size_t(idx)], mPrevPos[1][std::size_t(idx)], mPrevPos[2][std::size_t(idx)]};
+            int best = -1;
+            float bestD = INFINITY;
+            for (int j = 0; j < n; ++j) {
+                const float dx = pos.x[std::size_t(j)] - p[0], dy = pos.y[std::size_t(j)] - p[1],
+                            dz = pos.z[std::size_t(j)] - p[2];
+                const float d = dx * dx + dy * dy + dz * dz;
+                if (d < bestD) best = j, bestD = d;
+            }
+            idx = best;
+        }
+        survivors = n;
     } else if (!haveAges) {
         // No ages, no emitter: nothing dies and indices are stable. A smaller set means someone removed
         // particles: start over. A larger set appends newborns.
@@ -177,7 +197,8 @@ void PathSubset::Update(const Vec3Span& pos, const Span<const float>& ages, doub
         }
         survivors = j;
     }
-    for (int& idx : mSlot) idx = idx >= 0 && idx < int(map.size()) ? map[std::size_t(idx)] : -1;
+    if (!replaced || first)
+        for (int& idx : mSlot) idx = idx >= 0 && idx < int(map.size()) ? map[std::size_t(idx)] : -1;
     // Refill free slots from the newborns (all particles at the start), spread evenly over them.
     const int newborn = n - survivors;
     int freeSlots = 0;
@@ -373,15 +394,15 @@ Status FrameRecorder::Begin(const Simulation& sim, const FrameSinks& out) {
     return RenderAndWrite(sim, 0, out);
 }
 
-Status FrameRecorder::AfterStep(const Simulation& sim, int stepsDone, const FrameSinks& out) {
+Status FrameRecorder::AfterStep(const Simulation& sim, int stepsDone, const FrameSinks& out, bool remeshed) {
     mView.Update(ParticleBounds(sim, true, false));
-    Track(sim);  // Path lines sample every step, frames are rendered every `every` steps.
+    Track(sim, remeshed);  // Path lines sample every step, frames are rendered every `every` steps.
     if (stepsDone % mConfig.every != 0) return {};
     return RenderAndWrite(sim, stepsDone, out);
 }
 
-void FrameRecorder::Track(const Simulation& sim) {
-    mVortonSlots.Update(sim.VortonPositions(), sim.VortonAges(), sim.Time());
+void FrameRecorder::Track(const Simulation& sim, bool remeshed) {
+    mVortonSlots.Update(sim.VortonPositions(), sim.VortonAges(), sim.Time(), remeshed);
     mTracerSlots.Update(sim.TracerPositions(), sim.TracerAges(), sim.Time());
     render::FrameInput h;
     h.vortonCount = mVortonSlots.Slots();

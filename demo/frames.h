@@ -60,8 +60,10 @@ private:
 class PathSubset {
 public:
     explicit PathSubset(int slots) : mSlot(std::size_t(std::max(1, slots)), -1) {}
-    /// Call once at the start and after every step. `time` is Simulation::Time().
-    void Update(const Vec3Span& pos, const Span<const float>& ages, double time);
+    /// Call once at the start and after every step. `time` is Simulation::Time(); `replaced`: the step
+    /// remeshed the population (StepStatus::remeshed), so each slot moves to the new particle nearest to
+    /// its old one.
+    void Update(const Vec3Span& pos, const Span<const float>& ages, double time, bool replaced = false);
     int Slots() const { return int(mSlot.size()); }
     /// Index of the slot's particle now, or -1 (no particle, or refilled this step: absent).
     int Index(int slot) const { return mFresh[std::size_t(slot)] ? -1 : mSlot[std::size_t(slot)]; }
@@ -135,12 +137,13 @@ public:
 
     /// Records the initial state: initial bounds, history, frame 0.
     Status Begin(const Simulation& sim, const FrameSinks& out);
-    /// After each step: history every step, a frame every `every` steps.
-    Status AfterStep(const Simulation& sim, int stepsDone, const FrameSinks& out);
+    /// After each step: history every step, a frame every `every` steps; `remeshed` from the step's
+    /// StepStatus (the vorton path lines follow the remesh by position).
+    Status AfterStep(const Simulation& sim, int stepsDone, const FrameSinks& out, bool remeshed = false);
 
 private:
     explicit FrameRecorder(int slots) : mVortonSlots(slots), mTracerSlots(slots) {}
-    void Track(const Simulation& sim);
+    void Track(const Simulation& sim, bool remeshed = false);
     void PermuteTracers(render::FrameInput* in);
     Status RenderAndWrite(const Simulation& sim, int stepsDone, const FrameSinks& out);
 

@@ -191,7 +191,7 @@ int Run(const Options& o) {
             }
         }
         if (recorder) {
-            st = recorder->AfterStep(*sim, int(step), sinks);
+            st = recorder->AfterStep(*sim, int(step), sinks, ss.remeshed);
             if (!st.ok()) {
                 progress.Finish();
                 std::fprintf(stderr, "vorton-demo: %s\n", st.message.c_str());

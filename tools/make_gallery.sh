@@ -30,7 +30,8 @@ shot() {
 shot ring-pathlines frame_00001.png --scene ring --size 480x360 --steps 80 --every 80 --camera fixed
 
 # The seed's Figures 4-6: vorton path lines of the ring for three velocity settings, with the RMS jerk.
-shot compare-mollify compare.png --scene ring --size 400x300 --steps 150 \
+# The seed's pipeline (--classic: Euler, no remeshing), as in its figures.
+shot compare-mollify compare.png --scene ring --size 400x300 --steps 150 --classic \
     --compare direct-vortons,tree-grid:mollify=off,tree-grid:mollify=2
 
 # Large flame (combustion, fire palette from the tracer scalars) after 6 s, fixed camera.
@@ -51,8 +52,7 @@ fi
 mkdir -p "$out/scenes"
 sheet() {
     local name=$1 steps every
-    # The scene's default run length, at most 300 steps (10 s): leapfrog's 600 turn non-finite near step
-    # 430 until the long-run stability work lands (SPEC §2 step 9).
+    # The scene's default run length, at most 300 steps (10 s), so that the sheets render in minutes.
     steps=$(python3 -c "import json; print(min(300, json.load(open('scenes/$name.json')).get('simulation', {}).get('steps', 300)))")
     # The projectiles cross their slab within about a second: their sheets show the first 40 steps.
     case $name in projectile | projectile-spiral) steps=40 ;; esac

@@ -72,6 +72,9 @@ struct StepStatus {
     int substeps = 1;  ///< Equal sub-steps the step was split into (Settings::adaptiveSubsteps); 1 otherwise.
     /// An emitter was stopped this step by Settings::maxVortons / maxTracers (the status stays Ok).
     bool capacityReached = false;
+    /// The vortons were remeshed this step (Settings::remeshInterval): the population was replaced, so a
+    /// vorton index names a new particle (follow vorticity by position, not by index, across it).
+    bool remeshed = false;
     bool ok() const { return status.ok(); }
 };
 

@@ -186,6 +186,7 @@ VORTON_C_API vorton_status vorton_add_tracers(vorton_sim* sim, const float* xyz,
 typedef struct vorton_step_result {
     int32_t substeps;         /**< Sub-steps taken (1 unless the engine sub-stepped). */
     int32_t capacity_reached; /**< 1 when an emitter was stopped by max_vortons / max_tracers (still OK). */
+    int32_t remeshed;         /**< 1 when the vortons were remeshed: vorton indices name new particles. */
 } vorton_step_result;
 
 /** Advances by dt seconds (finite, > 0). out may be NULL. VORTON_ERROR_NON_FINITE names the step and the

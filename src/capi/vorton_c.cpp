@@ -413,6 +413,7 @@ vorton_status vorton_step(vorton_sim* sim, float dt, vorton_step_result* out) {
         if (out) {
             out->substeps = ss.substeps;
             out->capacity_reached = ss.capacityReached ? 1 : 0;
+            out->remeshed = ss.remeshed ? 1 : 0;
         }
         return FromStatus(ss.status);
     });

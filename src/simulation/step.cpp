@@ -173,6 +173,7 @@ public:
             detail::RemeshIfDue(set, s.step, dt, &s.velocity, s.vortons, s.remesh, &s.remeshState,
                                 detail::NaturalPopulation(s.emitters, s.time + dt), s.bodies.empty() ? nullptr : &solid);
         s.log.times.ms[kPhaseRemesh] += timer.Lap();
+        result.remeshed = r.ran;
         return !r.ran || Check("remesh", kCheckMotion | kCheckStrength | kCheckAges);
     }
 
