@@ -38,8 +38,9 @@ TEST(HardDegenerate, SingleVortonStaysExactlyWhereItIs) {
     // vorton are symmetric and interpolate to 0), so position and vorticity keep their bits: every method,
     // with stretching and PSE (nothing to exchange with) on. Poisson is the exception: the trilinear splat
     // of a vorton off the nodes is not symmetric about it, so the solved field has a small self-velocity.
-    // The classic pipeline: a remesh (the defaults) spreads the lone vorton into a lattice blob, which is
-    // not degenerate any more (below).
+    // The classic pipeline: a remesh (the defaults) keeps a lone vorton where it is (every axis is flat for
+    // the lattice) but gives it the lattice's radius, its strength kept, so its vorticity's bits change
+    // (below).
     const VortonDesc v{{0.3f, -0.2f, 0.1f}, {1.0f, 2.0f, 3.0f}, 0.1f};
     for (VelocityMethod m : {VelocityMethod::DirectVortons, VelocityMethod::DirectGrid, VelocityMethod::TreeGrid,
                              VelocityMethod::TreeVortons, VelocityMethod::Poisson}) {
@@ -60,8 +61,8 @@ TEST(HardDegenerate, SingleVortonStaysExactlyWhereItIs) {
         EXPECT_TRUE(w == v.vorticity) << ToString(m);
         hard::Report(std::string("single-vorton/") + ToString(m), o, hard::Kv("drift_m", drift));
     }
-    // The defaults: remeshed into a blob of parallel vorticity on the lattice, which turns about its axis
-    // but goes nowhere and keeps its total vorticity (M4' conserves it; the drop takes the faint rim).
+    // The defaults: the remesh keeps the lone vorton in place with its strength (its radius becomes the
+    // lattice's), so it goes nowhere and keeps its total vorticity.
     auto sim = test::MakeSim(hard::Robust(1), {v});
     const Diagnostics d0 = sim->ComputeDiagnostics();
     for (int k = 0; k < hard::kMinSteps; ++k) ASSERT_TRUE(sim->Step(1.0f / 30).ok()) << k;
@@ -84,8 +85,8 @@ TEST(HardDegenerate, CoincidentVortonsStayFiniteAndBounded) {
     // no magnitude may grow and total vorticity is conserved. 1000 at one point is ~100x denser than a
     // lattice: before the PSE crowding fix (pse.cpp) the explicit exchange overshot and |omega| grew 4.8 ->
     // 260 in 500 steps while oscillating.
-    // The classic pipeline: a remesh (the defaults) spreads them onto the lattice, where they are coincident
-    // no more (an ordinary blob).
+    // The classic pipeline: a remesh (the defaults) merges vortons that share a position into one (every
+    // axis is flat for the lattice), strengths summed.
     Settings s = hard::Robust();
     UseClassicDevices(&s);
     for (int n : {2, 1000}) {
