@@ -23,13 +23,16 @@
 //
 // Heat: the same operator with kappa on T, conserving the heat content Sum (T - T0) V.
 //
-// Determinism: a gather formulation. Every vorton sums its own exchange over the vortons of the 27
-// cells around its cell, in a fixed order (rows of the sorted partition, found once per PSE and reused by
-// every sub-step and by the heat PSE), from a snapshot of the values; it writes only itself. The pair term computed from either side is the exact negative
-// (x_q - x_p = -(x_p - x_q) in IEEE arithmetic), so total circulation and heat change only by the
-// rounding of the per-vorton sums. No races, bits independent of the thread count and of the SIMD width
-// (targets of one cell in blocks of 16, each lane summing in the same order; exp is a fixed polynomial
-// so no libm variant can change the bits).
+// Neighbours (pse_partition.cpp): cells of edge c sigma; the targets of a cell in compact clusters of 16
+// lanes, each cluster with the list of the sources of the 27 cells around that lie within the cut-off of
+// its box (built once per PSE, reused by every sub-step and by the heat PSE).
+//
+// Determinism: a gather formulation. Every vorton sums its own exchange over its cluster's list, in a fixed
+// order (the rows of the sorted partition, ascending), from a snapshot of the values; it writes only
+// itself. The pair term computed from either side is the exact negative (x_q - x_p = -(x_p - x_q) in IEEE
+// arithmetic), so total circulation and heat change only by the rounding of the per-vorton sums. No races,
+// bits independent of the thread count and of the SIMD width (each lane sums in the same order; exp is a
+// fixed polynomial so no libm variant can change the bits).
 #include "physics/pse.h"
 
 #include <algorithm>
@@ -38,6 +41,7 @@
 #include "core/ieee_math.h"
 #include "core/parallel.h"
 #include "core/simd.h"
+#include "physics/pse_partition.h"
 
 namespace vorton::detail {
 
@@ -45,8 +49,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 const double kTwoPiPow1p5 = 2.0 * kPi * std::sqrt(2.0 * kPi);  // (2 pi)^(3/2) without libm's pow
-constexpr int kLanes = 16;
-constexpr int kRadixBits = 11;
+constexpr int kLanes = kPseLanes;
 
 // exp(-x) for x in [0, 4.5] (cut-off c = 3): degree-6 Taylor of exp(-x/16), squared four times. Relative
 // error < 1e-6 (truncation 6e-7 at x = 4.5, rounding ~16 ulp). Only + and *, so it vectorises and gives
@@ -65,14 +68,14 @@ inline float ExpNeg(float x) {
     return p * p;
 }
 
-// Sources [b, e) of the sorted snapshot against 16 target lanes; acc[c][k] += V_q eta_t (f_q - f_p) with
+// Sources idx[0..count) (sorted slots) of the snapshot against the target lanes; acc[c][k] += V_q eta_t (f_q - f_p) with
 // the tapered kernel eta_t = exp(-d^2 / 2 sigma^2) (1 - d^2 / (c sigma)^2)^2 (normalisation in the caller).
 // With S, also acc[C][k] += V_q eta_t (the exchange's diagonal, for the crowding check).
 template <int C, bool S = false>
 inline __attribute__((always_inline)) void PseBody(const float* __restrict sx, const float* __restrict sy,
                                                    const float* __restrict sz, const float* __restrict sv,
-                                                   const float* const* sf, std::size_t b, std::size_t e,
-                                                   const float* __restrict px, const float* __restrict py,
+                                                   const float* const* sf, const std::uint32_t* __restrict idx,
+                                                   std::size_t count, const float* __restrict px, const float* __restrict py,
                                                    const float* __restrict pz, const float (*pf)[kLanes],
                                                    float inv2s2, float invCut2, float (*acc)[kLanes]) {
     const float xmax = 0.5f * kPseCutoff * kPseCutoff;
@@ -85,14 +88,15 @@ inline __attribute__((always_inline)) void PseBody(const float* __restrict sx, c
     // in flight), and each lane still adds source j before source j + 1, so the sums are unchanged. Written
     // out by hand: with the weight in a helper function, or U sources in arrays, gcc 12 emits slower code
     // (measured: 4.9 ms and not vectorised at all, against 4.4 ms for this form; 16k ring, 1 thread).
-    std::size_t j = b;
-    for (; j + 1 < e; j += 2) {
-        const float x0 = sx[j], y0 = sy[j], z0 = sz[j], v0 = sv[j];
-        const float x1 = sx[j + 1], y1 = sy[j + 1], z1 = sz[j + 1], v1 = sv[j + 1];
+    std::size_t j = 0;
+    for (; j + 1 < count; j += 2) {
+        const std::uint32_t q0 = idx[j], q1 = idx[j + 1];
+        const float x0 = sx[q0], y0 = sy[q0], z0 = sz[q0], v0 = sv[q0];
+        const float x1 = sx[q1], y1 = sy[q1], z1 = sz[q1], v1 = sv[q1];
         float f0[C], f1[C];
         for (int c = 0; c < C; ++c) {
-            f0[c] = sf[c][j];
-            f1[c] = sf[c][j + 1];
+            f0[c] = sf[c][q0];
+            f1[c] = sf[c][q1];
         }
         for (int k = 0; k < kLanes; ++k) {
             const float dx0 = px[k] - x0, dy0 = py[k] - y0, dz0 = pz[k] - z0;
@@ -108,10 +112,11 @@ inline __attribute__((always_inline)) void PseBody(const float* __restrict sx, c
             if constexpr (S) ws[k] += w1;
         }
     }
-    for (; j < e; ++j) {
-        const float xj = sx[j], yj = sy[j], zj = sz[j], vj = sv[j];
+    for (; j < count; ++j) {
+        const std::uint32_t q = idx[j];
+        const float xj = sx[q], yj = sy[q], zj = sz[q], vj = sv[q];
         float fj[C];
-        for (int c = 0; c < C; ++c) fj[c] = sf[c][j];
+        for (int c = 0; c < C; ++c) fj[c] = sf[c][q];
         for (int k = 0; k < kLanes; ++k) {
             const float dx = px[k] - xj, dy = py[k] - yj, dz = pz[k] - zj;
             const float d2 = dx * dx + dy * dy + dz * dz;
@@ -128,76 +133,32 @@ inline __attribute__((always_inline)) void PseBody(const float* __restrict sx, c
 }
 
 VORTON_SIMD_CLONES void PseBlock3(
-    const float* sx, const float* sy, const float* sz, const float* sv, const float* const* sf, std::size_t b,
-    std::size_t e, const float* px, const float* py, const float* pz, const float (*pf)[kLanes], float inv2s2,
-    float invCut2, float (*acc)[kLanes]) {
-    PseBody<3>(sx, sy, sz, sv, sf, b, e, px, py, pz, pf, inv2s2, invCut2, acc);
+    const float* sx, const float* sy, const float* sz, const float* sv, const float* const* sf,
+    const std::uint32_t* idx, std::size_t count, const float* px, const float* py, const float* pz,
+    const float (*pf)[kLanes], float inv2s2, float invCut2, float (*acc)[kLanes]) {
+    PseBody<3>(sx, sy, sz, sv, sf, idx, count, px, py, pz, pf, inv2s2, invCut2, acc);
 }
 
 VORTON_SIMD_CLONES void PseBlock1(
-    const float* sx, const float* sy, const float* sz, const float* sv, const float* const* sf, std::size_t b,
-    std::size_t e, const float* px, const float* py, const float* pz, const float (*pf)[kLanes], float inv2s2,
-    float invCut2, float (*acc)[kLanes]) {
-    PseBody<1>(sx, sy, sz, sv, sf, b, e, px, py, pz, pf, inv2s2, invCut2, acc);
+    const float* sx, const float* sy, const float* sz, const float* sv, const float* const* sf,
+    const std::uint32_t* idx, std::size_t count, const float* px, const float* py, const float* pz,
+    const float (*pf)[kLanes], float inv2s2, float invCut2, float (*acc)[kLanes]) {
+    PseBody<1>(sx, sy, sz, sv, sf, idx, count, px, py, pz, pf, inv2s2, invCut2, acc);
 }
 
 // The same with the kernel sum in acc[C] (first sub-step of a PSE only).
 VORTON_SIMD_CLONES void PseBlock3S(
-    const float* sx, const float* sy, const float* sz, const float* sv, const float* const* sf, std::size_t b,
-    std::size_t e, const float* px, const float* py, const float* pz, const float (*pf)[kLanes], float inv2s2,
-    float invCut2, float (*acc)[kLanes]) {
-    PseBody<3, true>(sx, sy, sz, sv, sf, b, e, px, py, pz, pf, inv2s2, invCut2, acc);
+    const float* sx, const float* sy, const float* sz, const float* sv, const float* const* sf,
+    const std::uint32_t* idx, std::size_t count, const float* px, const float* py, const float* pz,
+    const float (*pf)[kLanes], float inv2s2, float invCut2, float (*acc)[kLanes]) {
+    PseBody<3, true>(sx, sy, sz, sv, sf, idx, count, px, py, pz, pf, inv2s2, invCut2, acc);
 }
 
 VORTON_SIMD_CLONES void PseBlock1S(
-    const float* sx, const float* sy, const float* sz, const float* sv, const float* const* sf, std::size_t b,
-    std::size_t e, const float* px, const float* py, const float* pz, const float (*pf)[kLanes], float inv2s2,
-    float invCut2, float (*acc)[kLanes]) {
-    PseBody<1, true>(sx, sy, sz, sv, sf, b, e, px, py, pz, pf, inv2s2, invCut2, acc);
-}
-
-// Stable LSD radix sort of (key, order) by key.
-void RadixSort(PsePartition* p, int bits) {
-    const std::size_t n = p->key.size();
-    p->keyTmp.resize(n);
-    p->orderTmp.resize(n);
-    const std::uint32_t buckets = 1u << kRadixBits;
-    for (int shift = 0; shift < bits; shift += kRadixBits) {
-        p->count.assign(buckets + 1, 0);
-        for (std::size_t i = 0; i < n; ++i) ++p->count[((p->key[i] >> shift) & (buckets - 1)) + 1];
-        for (std::uint32_t d = 0; d < buckets; ++d) p->count[d + 1] += p->count[d];
-        for (std::size_t i = 0; i < n; ++i) {
-            const std::uint32_t slot = p->count[(p->key[i] >> shift) & (buckets - 1)]++;
-            p->keyTmp[slot] = p->key[i];
-            p->orderTmp[slot] = p->order[i];
-        }
-        p->key.swap(p->keyTmp);
-        p->order.swap(p->orderTmp);
-    }
-}
-
-// The slots [b, e) of the 9 rows (dj, dk) of the three cells i-1..i+1 around every occupied cell (one
-// contiguous key range per row; empty rows have b = e), in row order: the neighbour runs every exchange
-// pass of this PSE reuses (the positions do not move between sub-steps, nor before the heat PSE).
-void BuildNeighbourRuns(PsePartition* p) {
-    const std::size_t cells = p->cellKey.size();
-    p->rowRun.resize(18 * cells);
-    ParallelChunks(cells, 64, [&](std::size_t cb, std::size_t ce) {
-        for (std::size_t c = cb; c < ce; ++c) {
-            const std::uint64_t key = p->cellKey[c];
-            std::uint32_t* run = &p->rowRun[18 * c];
-            for (int dk = -1; dk <= 1; ++dk)
-                for (int dj = -1; dj <= 1; ++dj, run += 2) {
-                    const std::int64_t off = std::int64_t(p->nx) * (dj + std::int64_t(p->ny) * dk);
-                    const std::uint64_t lo = std::uint64_t(std::int64_t(key) + off - 1);
-                    const std::uint64_t hi = std::uint64_t(std::int64_t(key) + off + 1);
-                    const auto first = std::lower_bound(p->cellKey.begin(), p->cellKey.end(), lo);
-                    const auto last = std::upper_bound(first, p->cellKey.end(), hi);
-                    run[0] = p->cellStart[std::size_t(first - p->cellKey.begin())];
-                    run[1] = p->cellStart[std::size_t(last - p->cellKey.begin())];
-                }
-        }
-    });
+    const float* sx, const float* sy, const float* sz, const float* sv, const float* const* sf,
+    const std::uint32_t* idx, std::size_t count, const float* px, const float* py, const float* pz,
+    const float (*pf)[kLanes], float inv2s2, float invCut2, float (*acc)[kLanes]) {
+    PseBody<1, true>(sx, sy, sz, sv, sf, idx, count, px, py, pz, pf, inv2s2, invCut2, acc);
 }
 
 // One exchange pass over channels f (C = 1 or 3) of the sorted snapshot: out[c][slot] = the exchange sum
@@ -219,28 +180,27 @@ void Exchange(const PsePartition& p, float sigma, std::vector<float>* out, float
         alignas(64) float acc[4][kLanes];
         float best = 0.0f;
         for (std::size_t c = cb; c < ce; ++c) {
-            const std::uint32_t* rows = &p.rowRun[18 * c];
             const std::size_t tb = p.cellStart[c], te = p.cellStart[c + 1];
-            for (std::size_t t0 = tb; t0 < te; t0 += kLanes) {
+            for (std::uint32_t k = p.cellCluster[c]; k < p.cellCluster[c + 1]; ++k) {
+                const std::size_t t0 = tb + std::size_t(k - p.cellCluster[c]) * kLanes;
+                const std::uint32_t* g = &p.clusterSlot[t0];
                 const std::size_t m = std::min<std::size_t>(kLanes, te - t0);
-                for (std::size_t k = 0; k < std::size_t(kLanes); ++k) {
-                    const std::size_t t = t0 + std::min(k, m - 1);  // pad with the last target
-                    px[k] = p.x[t];
-                    py[k] = p.y[t];
-                    pz[k] = p.z[t];
+                for (std::size_t i = 0; i < std::size_t(kLanes); ++i) {
+                    const std::uint32_t t = g[std::min(i, m - 1)];  // pad with the last target
+                    px[i] = p.x[t];
+                    py[i] = p.y[t];
+                    pz[i] = p.z[t];
                     for (int ch = 0; ch < C; ++ch) {
-                        pf[ch][k] = sf[ch][t];
-                        acc[ch][k] = 0.0f;
+                        pf[ch][i] = sf[ch][t];
+                        acc[ch][i] = 0.0f;
                     }
-                    acc[C][k] = 0.0f;
+                    acc[C][i] = 0.0f;
                 }
-                for (int r = 0; r < 9; ++r)
-                    if (rows[2 * r] < rows[2 * r + 1])
-                        run(p.x.data(), p.y.data(), p.z.data(), p.vol.data(), sf, rows[2 * r], rows[2 * r + 1], px, py,
-                            pz, pf, inv2s2, invCut2, acc);
-                for (std::size_t k = 0; k < m; ++k) {
-                    for (int ch = 0; ch < C; ++ch) out[ch][t0 + k] = acc[ch][k];
-                    best = std::max(best, acc[C][k]);
+                run(p.x.data(), p.y.data(), p.z.data(), p.vol.data(), sf, &p.clusterList[p.listStart[k]],
+                    p.listCount[k], px, py, pz, pf, inv2s2, invCut2, acc);
+                for (std::size_t i = 0; i < m; ++i) {
+                    for (int ch = 0; ch < C; ++ch) out[ch][g[i]] = acc[ch][i];
+                    best = std::max(best, acc[C][i]);
                 }
             }
         }
@@ -269,22 +229,6 @@ double PseMass(double c) {
 // exchange passes (a hang) and overflow the int conversion. Beyond the cap the exchange is under-resolved
 // and may become non-finite, which Simulation::Step reports.
 constexpr double kPseMaxSubsteps = 1024;
-
-// Snapshot of positions and volumes in sorted order.
-void SnapshotGeometry(const VortonSet& vs, PsePartition* p) {
-    const std::size_t n = p->order.size();
-    for (auto* v : {&p->x, &p->y, &p->z, &p->vol}) v->resize(n);
-    ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
-        for (std::size_t s = b; s < e; ++s) {
-            const std::uint32_t id = p->order[s];
-            p->x[s] = vs.pos.x[id];
-            p->y[s] = vs.pos.y[id];
-            p->z[s] = vs.pos.z[id];
-            const float r = vs.radius[id];
-            p->vol[s] = float(4.0 / 3.0 * kPi) * r * r * r;
-        }
-    });
-}
 
 // Explicit sub-steps of a PSE with coefficient `diff` (nu or kappa) on channels `fields` (C of them). With
 // `residual` (one channel only) the update is compensated: the rounding error of T + dT is kept per vorton
@@ -356,9 +300,7 @@ void DiffuseChannels(PhysicsScratch& ps, float dt, float diff, std::vector<float
 
 void Prepare(const VortonSet& vs, PhysicsScratch& ps) {
     ps.pseSigma = PseSigma(vs.radius);
-    BuildPsePartition(vs.pos, kPseCutoff * ps.pseSigma, &ps.pse);
-    SnapshotGeometry(vs, &ps.pse);
-    BuildNeighbourRuns(&ps.pse);
+    BuildPseNeighbours(vs, ps.pseSigma, &ps.pse);
 }
 
 }  // namespace
@@ -382,53 +324,6 @@ double PseSecondMoment(double c) {
         sum += f * (i == 0 || i == n ? 1.0 : (i % 2 ? 4.0 : 2.0));
     }
     return 4.0 * kPi / 3.0 / kTwoPiPow1p5 * sum * h / 3.0;
-}
-
-void BuildPsePartition(const Vec3Array& pos, float cell, PsePartition* p) {
-    const std::size_t n = pos.size();
-    p->cell = cell;
-    p->key.resize(n);
-    p->order.resize(n);
-    p->cellKey.clear();
-    p->cellStart.clear();
-    if (n == 0) return;
-    // Robust bounds (FitGrid's quantile box: a stray vorton far away does not stretch it). Vortons outside
-    // are clamped into the border cells, which only adds distance tests there, never drops a neighbour;
-    // likewise extents beyond 2^20 cells per axis.
-    const UniformGrid box = FitGrid(pos, nullptr, 1, 0.0f);
-    double lo[3], hi[3];
-    const std::vector<float>* axis[3] = {&pos.x, &pos.y, &pos.z};
-    for (int a = 0; a < 3; ++a) {
-        lo[a] = box.min[a];
-        hi[a] = box.Max()[a];
-    }
-    const double inv = 1.0 / double(cell);
-    std::uint64_t dims[3];
-    // Cells per axis, at most 2^20 + 1 (NaN from an infinite box: 1; CellIndex never converts it to int).
-    for (int a = 0; a < 3; ++a) dims[a] = std::uint64_t(CellIndex((hi[a] - lo[a]) * inv, (1 << 20) + 1)) + 3;
-    p->nx = dims[0];
-    p->ny = dims[1];
-    p->nz = dims[2];
-    ParallelChunks(n, 4096, [&](std::size_t b, std::size_t e) {
-        for (std::size_t i = b; i < e; ++i) {
-            std::uint64_t c[3];
-            for (int a = 0; a < 3; ++a) {
-                c[a] = 1 + std::uint64_t(CellIndex((double((*axis[a])[i]) - lo[a]) * inv, int(dims[a] - 2)));
-            }
-            p->key[i] = c[0] + dims[0] * (c[1] + dims[1] * c[2]);
-            p->order[i] = std::uint32_t(i);
-        }
-    });
-    const double total = double(dims[0]) * double(dims[1]) * double(dims[2]);
-    int bits = 1;  // ceil(log2(total)) without libm: total < 2^63
-    while (bits < 63 && double(std::uint64_t(1) << bits) < total) ++bits;
-    RadixSort(p, bits);
-    for (std::size_t s = 0; s < n; ++s)
-        if (s == 0 || p->key[s] != p->key[s - 1]) {
-            p->cellKey.push_back(p->key[s]);
-            p->cellStart.push_back(std::uint32_t(s));
-        }
-    p->cellStart.push_back(std::uint32_t(n));
 }
 
 void DiffuseVorticity(const Settings& settings, VortonSet& vs, PhysicsScratch& ps, float dt) {

@@ -32,9 +32,6 @@ float PseSigma(const std::vector<float>& radius);
 /// diffusion coefficient is exact.
 double PseSecondMoment(double cutoff);
 
-/// Bins positions into cells of edge `cell` (>= cut-off) with a stable radix sort; fills *p.
-void BuildPsePartition(const Vec3Array& pos, float cell, PsePartition* p);
-
 /// PSE of the vorticity with Settings::viscosity (no-op when 0). Builds the partition.
 void DiffuseVorticity(const Settings& settings, VortonSet& vortons, PhysicsScratch& ps, float dt);
 /// PSE of the temperature with Settings::diffusivity (no-op without heat or with kappa = 0), carrying the
