@@ -248,6 +248,7 @@ void DiffuseChannels(PhysicsScratch& ps, float dt, float diff, std::vector<float
     // first sub-step's exchange measures it; when it asks for more sub-steps, only the coefficient of that
     // pass changes (the pass returns the sum before the coefficient: coef * sum is the same product).
     static const double kLatticeSum = kTwoPiPow1p5 * PseMass(kPseCutoff);
+    static const double kSecondMoment = PseSecondMoment(kPseCutoff);  // 2049 exp: ~20 us, once
     auto substeps = [&](double crowd) {
         const double want = std::ceil(double(dt) * rate * (crowd > 1.5 ? crowd : 1.0) / kPseMaxStep);
         return want >= kPseMaxSubsteps ? int(kPseMaxSubsteps) : std::max(1, int(want));
@@ -256,7 +257,7 @@ void DiffuseChannels(PhysicsScratch& ps, float dt, float diff, std::vector<float
     // is renormalised to sigma^2 so that kappa (nu) is the true diffusivity (viscosity).
     auto coefFor = [&](int sub) {
         const double h = double(dt) / sub;
-        return float(h * rate / (PseSecondMoment(kPseCutoff) * double(sigma) * sigma * sigma * kTwoPiPow1p5));
+        return float(h * rate / (kSecondMoment * double(sigma) * sigma * sigma * kTwoPiPow1p5));
     };
     int sub = substeps(1.0);
     float coef = coefFor(sub);
