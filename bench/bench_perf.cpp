@@ -154,9 +154,11 @@ double MsPerStep(Simulation& sim, int warm, int steps, PhaseTimes* phases = null
     return Median(ms);
 }
 
-// MsPerStep of two simulations stepped alternately; the mean phase times of the second in *phases.
+// MsPerStep of two simulations stepped alternately; the mean phase times of the second in *phases. With
+// `mean`, the mean ms per step instead of the median (a pipeline with periodic work, the remesh every k
+// steps, costs its mean: the median leaves those steps out).
 void MsPerStepAlternating(Simulation& a, Simulation& b, int warm, int steps, double* msA, double* msB,
-                          PhaseTimes* phases) {
+                          PhaseTimes* phases, bool mean = false) {
     for (int k = 0; k < warm; ++k) {
         a.Step(1.0f / 30.0f);
         b.Step(1.0f / 30.0f);
@@ -171,8 +173,13 @@ void MsPerStepAlternating(Simulation& a, Simulation& b, int warm, int steps, dou
         tb[std::size_t(k)] = 1e3 * (Now() - t0);
         for (int p = 0; p < PhaseTimes::kCount; ++p) phases->ms[p] += b.LastPhaseTimes().ms[p] / steps;
     }
-    *msA = Median(ta);
-    *msB = Median(tb);
+    auto average = [](const std::vector<double>& v) {
+        double sum = 0.0;
+        for (double x : v) sum += x;
+        return sum / double(v.size());
+    };
+    *msA = mean ? average(ta) : Median(ta);
+    *msB = mean ? average(tb) : Median(tb);
 }
 
 void Row(const char* metric, double value, const char* unit, const char* target) {
@@ -246,13 +253,17 @@ int RunPerf(bool quick) {
         Row("ms_step_reference_load", ms2, "ms", "<=6");
     }
     // The library defaults (the long-run devices: vorton-midpoint, remeshing, SFS, relaxation) on the same
-    // load against the classic pipeline, alternating, 2 threads (issue 14's cost target: <= 1.25x).
+    // load against the classic pipeline, alternating, 2 threads (issue 14's cost target: <= 1.25x). In the
+    // steady state a game pays for: after 60 steps (the remeshed population has grown to its cap, ~2x the
+    // vortons, by step ~45), the mean over whole remesh periods (the remesh steps included).
     {
         auto classic = Ring(1000, 256000, 2, false);
         auto defaults = Ring(1000, 256000, 2, false, VelocityMethod::TreeGrid, LeafMode::Super, true);
+        const int period = std::max(1, defaults->GetSettings().remeshInterval);
         double msClassic = 0, msDefaults = 0;
         PhaseTimes ph;
-        MsPerStepAlternating(*classic, *defaults, 2, 2 * steps, &msClassic, &msDefaults, &ph);
+        MsPerStepAlternating(*classic, *defaults, 60, (quick ? 4 : 16) * period, &msClassic, &msDefaults, &ph, true);
+        PrintPhases("defaults on the reference load (2 threads, mean)", ph);
         Row("ms_step_reference_load_defaults", msDefaults, "ms", "report");
         Row("defaults_cost_ratio_reference_load", msDefaults / msClassic, "ratio", "<=1.25");
     }

@@ -183,7 +183,8 @@ Status Validate(const Settings& settings);
 /// VortonMidpoint, remeshInterval 5 with remeshGrowth 2, relaxation 0.3 and smagorinsky 0.17; other fields
 /// unchanged. With it every built-in scene runs 18 000 steps (10 minutes at 1/30 s) without a non-finite
 /// value. It is dissipative at the lattice scale (a remeshed ring moves 8 % slower than Saffman's formula
-/// over 3 s) and on the reference load it costs about 1.5x the classic pipeline. The relaxation needs node
+/// over 3 s) and on the reference load it costs about 2x the classic pipeline (steady state: the remeshed
+/// population doubles). The relaxation needs node
 /// velocities: direct-vortons without tracers runs without it.
 void UseLongRunDevices(Settings* settings);
 
