@@ -35,6 +35,103 @@ void QuantileRange(std::vector<float>& v, float* lo, float* hi) {
     *hi = v[n - 1 - k];
 }
 
+// Nearest particle to a point, for the path slots after a remesh: the particles binned in a grid of cubic
+// cells (at most kNearestDims per axis, about one particle per cell), searched in growing shells of cells
+// around the point until no unvisited cell can hold a closer particle. The answer is that of a scan of all
+// particles: the smallest distance, the first index among equal ones (non-finite positions never match).
+class NearestParticle {
+public:
+    explicit NearestParticle(const Vec3Span& pos) : mPos(pos) {
+        const std::size_t n = pos.size();
+        float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+        std::size_t finite = 0;
+        for (std::size_t j = 0; j < n; ++j) {
+            const float q[3] = {pos.x[j], pos.y[j], pos.z[j]};
+            if (!(std::isfinite(q[0]) && std::isfinite(q[1]) && std::isfinite(q[2]))) continue;
+            ++finite;
+            for (int a = 0; a < 3; ++a) {
+                lo[a] = std::min(lo[a], q[a]);
+                hi[a] = std::max(hi[a], q[a]);
+            }
+        }
+        if (finite == 0) return;
+        const double ext = std::max({double(hi[0]) - lo[0], double(hi[1]) - lo[1], double(hi[2]) - lo[2], 1e-30});
+        double volume = 1.0;
+        for (int a = 0; a < 3; ++a) volume *= std::max(double(hi[a]) - lo[a], ext * 1e-3);
+        mCell = std::max(std::cbrt(volume / double(finite)), ext / kNearestDims);
+        std::size_t cells = 1;
+        for (int a = 0; a < 3; ++a) {
+            mLo[a] = lo[a];
+            mDims[a] = std::min(kNearestDims, int((double(hi[a]) - lo[a]) / mCell) + 1);
+            cells *= std::size_t(mDims[a]);
+        }
+        mStart.assign(cells + 1, 0);
+        std::vector<std::size_t> cellOf(n, cells);
+        for (std::size_t j = 0; j < n; ++j) {
+            const float q[3] = {pos.x[j], pos.y[j], pos.z[j]};
+            if (!(std::isfinite(q[0]) && std::isfinite(q[1]) && std::isfinite(q[2]))) continue;
+            int c[3];
+            for (int a = 0; a < 3; ++a) c[a] = Coord(q[a], a);
+            cellOf[j] = Flat(c);
+            ++mStart[cellOf[j] + 1];
+        }
+        for (std::size_t c = 0; c < cells; ++c) mStart[c + 1] += mStart[c];
+        mItems.resize(mStart[cells]);
+        std::vector<std::size_t> fill(mStart.begin(), mStart.end() - 1);
+        for (std::size_t j = 0; j < n; ++j)
+            if (cellOf[j] < cells) mItems[fill[cellOf[j]]++] = int(j);
+    }
+
+    /// Index of the nearest particle to p, -1 if none (p or every particle non-finite).
+    int Find(const float p[3]) const {
+        if (mItems.empty() || !(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]))) return -1;
+        int c[3];
+        for (int a = 0; a < 3; ++a) c[a] = Coord(p[a], a);
+        const int maxShell = std::max({mDims[0], mDims[1], mDims[2]});
+        int best = -1;
+        float bestD = INFINITY;
+        for (int r = 0; r <= maxShell; ++r) {
+            for (int k = c[2] - r; k <= c[2] + r; ++k)
+                for (int j = c[1] - r; j <= c[1] + r; ++j)
+                    for (int i = c[0] - r; i <= c[0] + r; ++i) {
+                        // Only the shell's surface: the inside was searched at smaller r.
+                        if (std::max({std::abs(i - c[0]), std::abs(j - c[1]), std::abs(k - c[2])}) != r) continue;
+                        if (i < 0 || j < 0 || k < 0 || i >= mDims[0] || j >= mDims[1] || k >= mDims[2]) continue;
+                        const int cc[3] = {i, j, k};
+                        const std::size_t f = Flat(cc);
+                        for (std::size_t t = mStart[f]; t < mStart[f + 1]; ++t) {
+                            const int q = mItems[t];
+                            const float dx = mPos.x[std::size_t(q)] - p[0], dy = mPos.y[std::size_t(q)] - p[1],
+                                        dz = mPos.z[std::size_t(q)] - p[2];
+                            const float d = dx * dx + dy * dy + dz * dz;
+                            if (d < bestD || (d == bestD && q < best)) best = q, bestD = d;
+                        }
+                    }
+            // A particle outside shell r is at least r cells away along some axis (a point outside the
+            // grid is clamped onto its border, which only brings it closer): done when the best is nearer,
+            // with a margin over the rounding of the float distances.
+            const double bound = double(r) * mCell;
+            if (best >= 0 && double(bestD) < bound * bound * (1.0 - 1e-4)) break;
+        }
+        return best;
+    }
+
+private:
+    static constexpr int kNearestDims = 64;
+    int Coord(float v, int a) const {
+        const double t = std::floor((double(v) - mLo[a]) / mCell);
+        return t < 0.0 ? 0 : t >= double(mDims[a]) ? mDims[a] - 1 : int(t);
+    }
+    std::size_t Flat(const int c[3]) const {
+        return (std::size_t(c[2]) * std::size_t(mDims[1]) + std::size_t(c[1])) * std::size_t(mDims[0]) + std::size_t(c[0]);
+    }
+    Vec3Span mPos;
+    double mLo[3] = {0, 0, 0}, mCell = 1.0;
+    int mDims[3] = {1, 1, 1};
+    std::vector<std::size_t> mStart;
+    std::vector<int> mItems;
+};
+
 }  // namespace
 
 Box RobustBounds(std::vector<float> (&v)[3]) {
@@ -130,21 +227,14 @@ void PathSubset::Update(const Vec3Span& pos, const Span<const float>& ages, doub
     } else if (replaced) {
         // A remesh replaced the population: the vorticity a slot's particle carried is now on the lattice
         // nodes around it, so the slot follows the nearest new particle (the first of equal distances).
+        const NearestParticle nearest(pos);
         for (int& idx : mSlot) {
             if (idx < 0 || idx >= prevN) {
                 idx = -1;
                 continue;
             }
             const float p[3] = {mPrevPos[0][std::size_t(idx)], mPrevPos[1][std::size_t(idx)], mPrevPos[2][std::size_t(idx)]};
-            int best = -1;
-            float bestD = INFINITY;
-            for (int j = 0; j < n; ++j) {
-                const float dx = pos.x[std::size_t(j)] - p[0], dy = pos.y[std::size_t(j)] - p[1],
-                            dz = pos.z[std::size_t(j)] - p[2];
-                const float d = dx * dx + dy * dy + dz * dz;
-                if (d < bestD) best = j, bestD = d;
-            }
-            idx = best;
+            idx = nearest.Find(p);
         }
         survivors = n;
     } else if (!haveAges) {
