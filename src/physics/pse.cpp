@@ -68,15 +68,17 @@ inline float ExpNeg(float x) {
     return p * p;
 }
 
-// Sources idx[0..count) (sorted slots) of the snapshot against the target lanes; acc[c][k] += V_q eta_t (f_q - f_p) with
-// the tapered kernel eta_t = exp(-d^2 / 2 sigma^2) (1 - d^2 / (c sigma)^2)^2 (normalisation in the caller).
-// With S, also acc[C][k] += V_q eta_t (the exchange's diagonal, for the crowding check).
+// Sources idx[0..count) (sorted slots) of the snapshot against the target lanes; acc[c][k] +=
+// V_q eta_t (f_q - f_p) with the tapered kernel eta_t = exp(-d^2 / 2 sigma^2) (1 - d^2 / (c sigma)^2)^2
+// (normalisation in the caller). With S, also acc[C][k] += V_q eta_t (the exchange's diagonal, for the
+// crowding check).
 template <int C, bool S = false>
 inline __attribute__((always_inline)) void PseBody(const float* __restrict sx, const float* __restrict sy,
                                                    const float* __restrict sz, const float* __restrict sv,
                                                    const float* const* sf, const std::uint32_t* __restrict idx,
-                                                   std::size_t count, const float* __restrict px, const float* __restrict py,
-                                                   const float* __restrict pz, const float (*pf)[kLanes],
+                                                   std::size_t count, const float* __restrict px,
+                                                   const float* __restrict py, const float* __restrict pz,
+                                                   const float (*pf)[kLanes],
                                                    float inv2s2, float invCut2, float (*acc)[kLanes]) {
     const float xmax = 0.5f * kPseCutoff * kPseCutoff;
     float a[C][kLanes], ws[kLanes];

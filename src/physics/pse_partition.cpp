@@ -98,7 +98,7 @@ void BuildNeighbourRuns(PsePartition* p) {
 // 27 cells (finite values). Built once per PSE, reused by every pass.
 // A cell with more than kMaxCulledClusters clusters (vortons packed far denser than their radii say) shares
 // one list of all its rows' sources between its clusters, which bounds the lists by
-// kMaxCulledClusters (27 n + kCullPad cells).
+// kMaxCulledClusters (27 n + kCullPad cells) entries.
 constexpr std::uint32_t kMaxCulledClusters = 8;
 /// The snapshot's geometry arrays have this many extra slots, so that CullRow reads whole vectors.
 constexpr std::size_t kCullPad = 16;
@@ -230,20 +230,31 @@ void BuildClusters(PsePartition* p, float sigma) {
     const std::size_t clusters = p->cellCluster[cells];
     p->listStart.resize(clusters);
     p->listCount.resize(clusters);
-    std::size_t total = 0;
-    for (std::size_t c = 0; c < cells; ++c) {
-        const std::uint32_t k0 = p->cellCluster[c], k1 = p->cellCluster[c + 1];
-        const std::size_t cap = capacity(c);
-        const bool culled = k1 - k0 <= kMaxCulledClusters;
-        const std::size_t stride = cap + kCullPad;  // CullRow512 stores whole vectors past the list's end
-        for (std::uint32_t k = k0; k < k1; ++k) {
-            p->listStart[k] = std::uint32_t(total + (culled ? (k - k0) * stride : 0));
-            p->listCount[k] = std::uint32_t(cap);
+    // List layout: a culled cell reserves its capacity (+ kCullPad) per cluster, a shared one once. Beyond
+    // 2^32 entries (tens of millions of vortons) every cell shares (at most 27 n entries).
+    std::uint32_t maxCulled = kMaxCulledClusters;
+    auto layout = [&]() {
+        std::size_t total = 0;
+        for (std::size_t c = 0; c < cells; ++c) {
+            const std::uint32_t k0 = p->cellCluster[c], k1 = p->cellCluster[c + 1];
+            const std::size_t cap = capacity(c);
+            const bool culled = k1 - k0 <= maxCulled;
+            const std::size_t stride = cap + kCullPad;  // CullRow512 stores whole vectors past the list's end
+            for (std::uint32_t k = k0; k < k1; ++k) {
+                p->listStart[k] = std::uint32_t(total + (culled ? (k - k0) * stride : 0));
+                p->listCount[k] = std::uint32_t(cap);
+            }
+            total += culled ? (k1 - k0) * stride : cap;
         }
-        total += culled ? (k1 - k0) * stride : cap;
+        return total;
+    };
+    const std::size_t kMaxEntries = std::numeric_limits<std::uint32_t>::max();
+    std::size_t total = layout();
+    if (total > kMaxEntries) {
+        maxCulled = 0;
+        total = layout();
     }
-    if (total > std::numeric_limits<std::uint32_t>::max())
-        throw std::length_error("PSE neighbour lists exceed 2^32 entries");
+    if (total > kMaxEntries) throw std::length_error("PSE neighbour lists exceed 2^32 entries");
     p->clusterList.resize(total);
     p->clusterSlot.resize(p->order.size());
     ParallelChunks(cells, 16, [&](std::size_t cb, std::size_t ce) {
@@ -253,7 +264,7 @@ void BuildClusters(PsePartition* p, float sigma) {
             for (std::uint32_t t = tb; t < te; ++t) slots[t] = t;
             const std::uint32_t* rows = &p->rowRun[18 * c];
             const std::uint32_t k0 = p->cellCluster[c], k1 = p->cellCluster[c + 1];
-            if (k1 - k0 > kMaxCulledClusters) {  // shared list: every source of the 9 rows
+            if (k1 - k0 > maxCulled) {  // shared list: every source of the 9 rows
                 std::uint32_t* out = &p->clusterList[p->listStart[k0]];
                 for (int r = 0; r < 9; ++r)
                     for (std::uint32_t q = rows[2 * r]; q < rows[2 * r + 1]; ++q) *out++ = q;
