@@ -24,12 +24,12 @@ struct PsePartition {
     std::vector<std::uint64_t> keyTmp;
     std::vector<std::uint32_t> order;   ///< Sorted slot -> vorton id (stable: ids ascending within a cell).
     std::vector<std::uint32_t> orderTmp;
-    std::vector<std::uint32_t> count;   ///< Radix histogram.
+    std::vector<std::uint32_t> count;   ///< Radix histograms (RadixSortKeys).
     std::vector<std::uint64_t> cellKey;     ///< Occupied cells, ascending key.
     std::vector<std::uint32_t> cellStart;   ///< Slots of cell c: [cellStart[c], cellStart[c+1]).
     std::vector<std::uint32_t> rowRun;      ///< Per cell, the slots [b, e) of its 9 neighbour rows (18 values).
-    // Target clusters (pse.cpp): the targets of a cell in groups of at most kLanes, each with the list of
-    // the sources of its 9 rows within the cut-off of the group's box, in row order.
+    // Target clusters (pse_partition.cpp): the targets of a cell in groups of at most kPseLanes, each with the
+    // list of the sources of its 9 rows within the cut-off of the group's box, in row order.
     std::vector<std::uint32_t> cellCluster;   ///< First cluster of cell c (cells + 1 values).
     std::vector<std::uint32_t> clusterSlot;   ///< Target slots, grouped by cluster (cell c's from cellStart[c]).
     std::vector<std::uint32_t> clusterList;   ///< Source list of cluster k starts at listStart[k]...

@@ -21,6 +21,7 @@
 #include <stdexcept>
 
 #include "core/parallel.h"
+#include "core/radix_sort.h"
 #include "core/simd.h"
 #include "grid/uniform_grid.h"
 #include "physics/pse.h"
@@ -31,27 +32,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kLanes = kPseLanes;
-constexpr int kRadixBits = 11;
-
-// Stable LSD radix sort of (key, order) by key.
-void RadixSort(PsePartition* p, int bits) {
-    const std::size_t n = p->key.size();
-    p->keyTmp.resize(n);
-    p->orderTmp.resize(n);
-    const std::uint32_t buckets = 1u << kRadixBits;
-    for (int shift = 0; shift < bits; shift += kRadixBits) {
-        p->count.assign(buckets + 1, 0);
-        for (std::size_t i = 0; i < n; ++i) ++p->count[((p->key[i] >> shift) & (buckets - 1)) + 1];
-        for (std::uint32_t d = 0; d < buckets; ++d) p->count[d + 1] += p->count[d];
-        for (std::size_t i = 0; i < n; ++i) {
-            const std::uint32_t slot = p->count[(p->key[i] >> shift) & (buckets - 1)]++;
-            p->keyTmp[slot] = p->key[i];
-            p->orderTmp[slot] = p->order[i];
-        }
-        p->key.swap(p->keyTmp);
-        p->order.swap(p->orderTmp);
-    }
-}
 
 // The slots [b, e) of the 9 rows (dj, dk) of the three cells i-1..i+1 around every occupied cell (one
 // contiguous key range per row; empty rows have b = e), in row order: the neighbour runs every exchange
@@ -349,7 +329,7 @@ void BuildPsePartition(const Vec3Array& pos, float cell, PsePartition* p) {
     const double total = double(dims[0]) * double(dims[1]) * double(dims[2]);
     int bits = 1;  // ceil(log2(total)) without libm: total < 2^63
     while (bits < 63 && double(std::uint64_t(1) << bits) < total) ++bits;
-    RadixSort(p, bits);
+    RadixSortKeys(p->key, p->order, p->keyTmp, p->orderTmp, p->count, bits);
     for (std::size_t s = 0; s < n; ++s)
         if (s == 0 || p->key[s] != p->key[s - 1]) {
             p->cellKey.push_back(p->key[s]);

@@ -8,6 +8,7 @@
 #include <vector>
 
 
+#include "core/radix_sort.h"
 #include "velocity/treecode.h"
 
 namespace vorton::detail {
@@ -56,9 +57,6 @@ struct LeafGeometry {
     std::uint64_t AxisKey(int a, float p) const;
 };
 
-/// Stable parallel LSD radix sort of (key, index) by key (keys < 2^bits or kOutsideKey, which sorts last).
-void RadixSortKeys(std::vector<std::uint64_t>& key, std::vector<std::uint32_t>& idx, std::vector<std::uint64_t>& keyTmp,
-                   std::vector<std::uint32_t>& idxTmp, std::vector<std::uint32_t>& hist, int bits);
 
 /// Build-time moments in double (reduced over children in fixed order).
 struct TreeMoments {
